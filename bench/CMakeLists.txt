@@ -21,3 +21,6 @@ objscan_layer_benchmark(pipeline objscan::pipeline objscan::eval objscan::synth 
 objscan_layer_benchmark(registration objscan::registration objscan::io objscan::synth)
 # The g2o benchmark graphs and an Open3D fragment graph from ../shared/data.
 objscan_layer_benchmark(posegraph objscan::posegraph)
+# register_fragments / refine_registration on synth fragments and on Open3D's
+# ICL-NUIM fragments (OBJSCAN_SCENE_BENCH_DIR, from bench/open3d_reconstruction.py).
+objscan_layer_benchmark(scene objscan::scene objscan::synth objscan::io)

@@ -4,12 +4,15 @@
 //
 //   BM_Reconstruct/synth/<threads>     the synth tabletop orbit (Carmine
 //                                      noise, 300 frames) as a Redwood zip
-//   BM_Reconstruct/7scenes/<threads>   ../shared/data/7scenes-redkitchen
-//                                      (500 frames), when present
+//   BM_Reconstruct/7scenes/<threads>/<r> ../shared/data/7scenes-redkitchen
+//                                      (500 frames), when present; r = 1:
+//                                      colour registered to depth (kinect1,
+//                                      tracking/color_registration.h)
 //   BM_Preprocess/<threads>            tracking::preprocess (gating, bilateral
 //                                      filter, intensity) of one 640x480 frame:
 //                                      7-Scenes frame 0 if present, else synth
 //   BM_Preprocess/<threads>/1          the bilateral filter alone, same frame
+//   BM_Preprocess/<threads>/2          preprocess with kinect1 colour registration
 //
 // Counters: frames/s of the whole loop, the median ms of each stage, frames
 // tracked, and the ATE against the ground truth (mm).
@@ -67,9 +70,10 @@ double ate_mm(const Trajectory& gt, const Trajectory& est) {
   return 1e3 * eval::evaluate_trajectory(gt, est, o).ate_m.rmse;
 }
 
-void run(benchmark::State& state, const fs::path& scan) {
+void run(benchmark::State& state, const fs::path& scan, bool register_color = false) {
   ReconstructOptions o;
   o.threads = static_cast<int>(state.range(0));
+  if (register_color) o.tracker.preprocess.color_registration = tracking::ColorRegistration::kinect_v1();
   o.write_mesh = false;
   const fs::path out = fs::temp_directory_path() / "objscan-bench-pipeline" / "out";
   ReconstructResult r;
@@ -110,7 +114,7 @@ void BM_Reconstruct7Scenes(benchmark::State& state) {
     state.SkipWithError("../shared/data/7scenes-redkitchen is absent");
     return;
   }
-  run(state, *k);
+  run(state, *k, state.range(1) != 0);
 }
 
 // One 640x480 frame: 7-Scenes frame 0 when present, else the synth scan's frame 0.
@@ -123,23 +127,25 @@ void BM_Preprocess(benchmark::State& state) {
     return;
   }
   const ThreadLimit limit(static_cast<int>(state.range(0)));
-  const tracking::PreprocessOptions o;
+  tracking::PreprocessOptions o;
+  if (state.range(1) == 2) o.color_registration = tracking::ColorRegistration::kinect_v1();
   tracking::PreprocessedFrame out;
-  tracking::preprocess(f, o, out);
-  const bool filter_only = state.range(1) != 0;
+  const PinholeCamera& camera = src->camera();
+  tracking::preprocess(f, camera, o, out);
+  const bool filter_only = state.range(1) == 1;
   for (auto _ : state) {
     if (filter_only)
       tracking::bilateral_filter(out.depth_m, o, out.depth_filtered_m);
     else
-      tracking::preprocess(f, o, out);
+      tracking::preprocess(f, camera, o, out);
     benchmark::DoNotOptimize(out.depth_filtered_m.row(0));
   }
   state.SetLabel(k ? "7scenes" : "synth");
 }
 
-BENCHMARK(BM_Preprocess)->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Preprocess)->Args({2, 0})->Args({2, 1})->Args({2, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructSynth)->Name("BM_Reconstruct/synth")->Arg(2)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
-BENCHMARK(BM_Reconstruct7Scenes)->Name("BM_Reconstruct/7scenes")->Arg(2)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_Reconstruct7Scenes)->Name("BM_Reconstruct/7scenes")->Args({2, 0})->Args({2, 1})->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace objscan::pipeline

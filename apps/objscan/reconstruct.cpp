@@ -14,6 +14,7 @@
 #include "objscan/core/progress.h"
 #include "objscan/io/frame_source.h"
 #include "objscan/pipeline/reconstruct.h"
+#include "reconstruct_hifi.h"
 #include "subcommands.h"
 #include "version.h"
 
@@ -29,6 +30,7 @@ struct ReconstructArgs {
   std::string method = "hybrid";
   std::string format = "auto";
   std::string intrinsics;
+  std::string color_camera = "auto";
   double voxel_m = tsdf::TsdfOptions{}.voxel_size_m;
   double depth_max_m = 3.0;
   double lambda_rgbd = odometry::OdometryOptions{}.lambda_rgbd;
@@ -38,13 +40,30 @@ struct ReconstructArgs {
   bool no_prefetch = false;
   bool no_mesh = false;
   bool anchor_gt = false;
+  // --pipeline hifi (hifi/reconstruct.h)
+  std::string pipeline = "fast";
+  int fragment_frames = hifi::FragmentOptions{}.frames_per_fragment;
+  int keyframe_interval = hifi::FragmentOptions{}.keyframe_interval;
+  double scene_voxel_m = scene::SceneRegistrationOptions{}.voxel_size;
+  std::string global_method = "ransac";
+  std::uint64_t seed = 0;
+  bool no_resume = false;
 };
 
-pipeline::ReconstructOptions make_options(const ReconstructArgs& a) {
+// --color-camera auto: kinect1 where the source says its colour is not
+// registered to depth (raw Kinect v1, 7-Scenes), else none.
+// (color_registered: the source's FrameSource::color_registered()).
+std::string color_camera(const ReconstructArgs& a, bool color_registered) {
+  if (a.color_camera != "auto") return a.color_camera;
+  return color_registered ? "none" : "kinect1";
+}
+
+pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_registered) {
   pipeline::ReconstructOptions o;
   tracking::TrackerOptions& t = o.tracker;
   t.odometry.method = odometry::parse_method(a.method);
   t.odometry.lambda_rgbd = a.lambda_rgbd;
+  t.preprocess.color_registration = tracking::parse_color_registration(color_camera(a, color_registered));
   t.tsdf.voxel_size_m = a.voxel_m;
   t.tsdf.depth_max_m = t.preprocess.depth_max_m = t.odometry.depth_max_m = a.depth_max_m;
   o.max_frames = a.max_frames;
@@ -53,6 +72,23 @@ pipeline::ReconstructOptions make_options(const ReconstructArgs& a) {
   o.write_mesh = !a.no_mesh;
   o.anchor_to_ground_truth = a.anchor_gt;
   o.version = kVersion;
+  return o;
+}
+
+hifi::HifiOptions make_hifi_options(const ReconstructArgs& a, bool color_registered) {
+  const pipeline::ReconstructOptions f = make_options(a, color_registered);
+  hifi::HifiOptions o;
+  o.tracker = f.tracker;
+  o.max_frames = f.max_frames;
+  o.threads = f.threads;
+  o.write_mesh = f.write_mesh;
+  o.version = f.version;
+  o.fragment.frames_per_fragment = a.fragment_frames;
+  o.fragment.keyframe_interval = a.keyframe_interval;
+  o.scene.voxel_size = a.scene_voxel_m;
+  o.scene.global_method = scene::parse_global_method(a.global_method);
+  o.scene.seed = a.seed;
+  o.resume = !a.no_resume;
   return o;
 }
 
@@ -74,9 +110,14 @@ void run(const ReconstructArgs& a) {
   io::SourceOptions so;
   so.format = io::parse_source_format(a.format);
   if (!a.intrinsics.empty()) so.intrinsics_file = a.intrinsics;
-  const pipeline::ReconstructOptions options = make_options(a);
-  options.check();
+  // Bad options are reported before the scan is read.
+  if (a.pipeline == "hifi")
+    make_hifi_options(a, true).check();
+  else
+    make_options(a, true).check();
   const auto src = io::open_frame_source(a.scan, so);
+  if (a.pipeline == "hifi") return run_hifi(*src, a.output, make_hifi_options(a, src->color_registered()), a.json);
+  const pipeline::ReconstructOptions options = make_options(a, src->color_registered());
   Progress progress("frames", a.max_frames ? std::optional<std::size_t>(a.max_frames) : src->frame_count());
   const pipeline::ReconstructResult r =
       pipeline::reconstruct(*src, options, a.output, [&](const tracking::FrameReport& f, std::size_t done) {
@@ -108,11 +149,30 @@ void add_reconstruct(CLI::App& sub) {
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
   sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d")->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K), overriding the scan's");
+  sub.add_option("--color-camera", a->color_camera,
+                 "register colour to depth: auto (kinect1 for raw Kinect v1 scans such as 7-Scenes, else none), none (already registered), kinect1 (raw Kinect v1, e.g. 7-Scenes: "
+                 "f 525 px, 2.5 cm baseline) or fx,fy,cx,cy,tx,ty,tz (colour intrinsics, depth-to-colour offset m)")
+      ->capture_default_str();
   sub.add_flag("--json", a->json, "print report.json instead of the summary");
   sub.add_flag("--no-prefetch", a->no_prefetch, "decode frames on the tracking thread (no pipelined I/O)");
   sub.add_flag("--no-mesh", a->no_mesh, "skip mesh extraction (trajectory and report only)");
   sub.add_flag("--anchor-gt", a->anchor_gt,
                "start at the first frame's ground-truth pose: mesh and trajectory in the ground truth's frame");
+  sub.add_option("--pipeline", a->pipeline,
+                 "fast (frame-to-model tracking, Choi 2016) or hifi (fragments, loop closure, global optimisation, "
+                 "Choi 2015)")
+      ->check(CLI::IsMember({"fast", "hifi"}))
+      ->capture_default_str();
+  sub.add_option("--fragment-frames", a->fragment_frames, "hifi: frames per fragment")->capture_default_str();
+  sub.add_option("--keyframe-interval", a->keyframe_interval, "hifi: every k-th frame of a fragment is a keyframe")
+      ->capture_default_str();
+  sub.add_option("--scene-voxel", a->scene_voxel_m, "hifi: voxel of fragment registration, metres")
+      ->capture_default_str();
+  sub.add_option("--global", a->global_method, "hifi: global registration of fragment pairs: ransac, fgr")
+      ->check(CLI::IsMember({"ransac", "fgr"}))
+      ->capture_default_str();
+  sub.add_option("--seed", a->seed, "hifi: seed of RANSAC / FGR")->capture_default_str();
+  sub.add_flag("--no-resume", a->no_resume, "hifi: redo every stage (else reuse outputs that match input and options)");
   sub.callback([a] { run(*a); });
 }
 

@@ -11,6 +11,7 @@
 #include "objscan/core/atomic_file.h"
 #include "objscan/io/ply.h"
 #include "objscan/io/trajectory_io.h"
+#include "objscan/tracking/color_registration.h"
 #include "testing/testing.h"
 
 namespace objscan::pipeline {
@@ -67,6 +68,33 @@ TEST_F(CliReconstruct, JsonPrintsTheReport) {
   const auto report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["frames"]["read"], 10);
   EXPECT_FALSE(fs::exists(dir_ / "j" / "mesh.ply"));
+  EXPECT_EQ(report["options"]["preprocess"]["color_registration"], "none");
+}
+
+TEST_F(CliReconstruct, ColorCameraRegistersColourAndIsReported) {
+  const CliRun r = objscan("reconstruct " + (dir_ / "scan.zip").string() +
+                           " --voxel 0.01 --max-frames 5 --no-mesh --json --color-camera 262,262,160,120,0,0,0 -o " +
+                           (dir_ / "c").string() + " 2>/dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto reg = nlohmann::json::parse(r.out)["options"]["preprocess"]["color_registration"];
+  EXPECT_EQ(reg["fx"], 262.0);
+  EXPECT_EQ(reg["cy"], 120.0);
+  const CliRun bad = objscan("reconstruct " + (dir_ / "scan.zip").string() + " --color-camera kinect9 -o " +
+                             (dir_ / "x").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("kinect9"), std::string::npos) << bad.out;
+}
+
+// --color-camera auto (the default) registers the colour of raw Kinect v1
+// scans (7-Scenes) with the nominal Kinect v1 colour camera.
+TEST_F(CliReconstruct, AutoColorCameraRegistersRawKinectScans) {
+  OBJSCAN_REQUIRE_SHARED(kitchen, "7scenes-redkitchen");
+  const CliRun r = objscan("reconstruct " + kitchen.string() + " --max-frames 2 --no-mesh --json -o " +
+                           (dir_ / "k").string() + " 2>/dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto reg = nlohmann::json::parse(r.out)["options"]["preprocess"]["color_registration"];
+  ASSERT_TRUE(reg.is_object()) << reg;
+  EXPECT_EQ(reg["fx"], tracking::ColorRegistration::kinect_v1().fx);
 }
 
 TEST_F(CliReconstruct, BadInputEndsWithOneLineNamingTheFile) {

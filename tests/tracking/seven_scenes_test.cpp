@@ -13,7 +13,11 @@ namespace {
 TEST(SevenScenes, RedKitchenIsTrackedWithBoundedAte) {
   OBJSCAN_REQUIRE_SHARED(dir, "7scenes-redkitchen");
   const auto src = io::open_frame_source(dir);
-  Tracker tracker(src->camera(), TrackerOptions{});
+  // 7-Scenes holds the raw Kinect v1 images: colour is not registered to
+  // depth (color_registration.h); register it with the nominal values.
+  TrackerOptions options;
+  options.preprocess.color_registration = ColorRegistration::kinect_v1();
+  Tracker tracker(src->camera(), options);
   Trajectory gt;
   RgbdFrame frame;
   while (src->next(frame) == io::FrameStatus::kOk) {
@@ -25,7 +29,10 @@ TEST(SevenScenes, RedKitchenIsTrackedWithBoundedAte) {
   EXPECT_EQ(tracker.trajectory().size(), gt.size());
   const double ate = testing::ate_rmse(gt, tracker.trajectory());
   RecordProperty("ate_rmse_mm", std::to_string(1e3 * ate));
-  EXPECT_LE(ate, 0.08);  // measured 7.1 cm (Open3D 0.16 on the same frames: 4.2 cm legacy, 3.8 cm tensor)
+  // Measured 34.0 mm on 2 threads (70.7 mm without the colour registration;
+  // Open3D 0.16 on the same frames: 41.9 mm legacy hybrid, 38.2 mm tensor
+  // frame-to-model). The bound leaves margin for other thread counts.
+  EXPECT_LE(ate, 0.04);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // The tracker on synthetic scans with exact ground truth (320x240, the
 // 640x480 configuration one octave down: tracking_testing.h).
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include "objscan/tracking/tracker.h"
@@ -32,9 +34,13 @@ TEST(TrackerSynth, StationaryOrbitWithCarmineNoiseIsWithinOneCentimetre) {
   EXPECT_LE(ate, 0.01);
 }
 
-// Noise off, over the first 80 frames: around frame 85 of this orbit every
-// objective (ICP, photometric, hybrid) picks up ~3 mm of drift (under
-// investigation); the whole loop measures 4.3 mm, above the 2 mm.
+// Noise off, over the first 80 frames: the whole loop measures 4.3 mm
+// (ICP-only 5.7 mm), above the 2 mm. The per-frame error of the
+// relative motion is ~0.01 deg and ~0.1 mm except in bursts, frames 85-88
+// (0.1 deg) and 108-119 (+1 mm per frame along the camera's x), in every
+// objective; not the voxel size (4 mm: the same), the bilateral filter, the
+// depth range (2 m: the same) or the ICP gates (15 deg, 2 cm: about the
+// same). Under investigation.
 TEST(TrackerSynth, StationaryOrbitWithoutNoiseIsWithinTwoMillimetres) {
   const testing::SynthRun run =
       run_synth("tabletop", "orbit", orbit_part(80), synth::NoiseOptions::none(), half_resolution_options());
@@ -51,6 +57,36 @@ TEST(TrackerSynth, SameInputGivesTheSameTrajectoryBitForBit) {
   ASSERT_EQ(a.est.size(), b.est.size());
   for (std::size_t i = 0; i < a.est.size(); ++i)
     EXPECT_TRUE(a.est[i].world_from_camera.matrix() == b.est[i].world_from_camera.matrix()) << "frame " << i;
+}
+
+// Recovery (tracker.h): a few bad frames in the middle of the orbit (no
+// depth, then scrambled depth) are rejected with their reason, the tracker
+// recovers against the model of the last good pose, and the scan succeeds
+// with a bounded error.
+TEST(TrackerSynth, RecoversFromBlankedAndScrambledFramesInTheMiddle) {
+  const synth::PathOptions p = orbit_part(60);
+  const auto hook = [](std::size_t i, RgbdFrame& f, const synth::SequenceRenderer&) {
+    if (i >= 30 && i < 33) f.depth_m.fill(0.0f);  // the sensor returned nothing
+    if (i == 33) {  // the sensor returned garbage: depth scrambled over its range
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<float> z(0.4f, 2.5f);
+      for (int y = 0; y < f.depth_m.height(); ++y)
+        for (int x = 0; x < f.depth_m.width(); ++x) f.depth_m(x, y) = z(rng);
+    }
+  };
+  TrackerOptions o = half_resolution_options();
+  o.recovery_frames = 5;
+  const testing::SynthRun run = run_synth("tabletop", "orbit", p, synth::NoiseOptions::carmine(), o, 1, hook);
+  ASSERT_FALSE(run.loss) << run.loss->detail;
+  ASSERT_EQ(run.rejected, 4u) << ::testing::PrintToString(run.rejections);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(run.rejections[k], std::pair(std::int64_t(30 + k), LossReason::kNoDepth));
+  EXPECT_EQ(run.rejections[3].first, 33);
+  EXPECT_NE(run.rejections[3].second, LossReason::kNone);
+  ASSERT_EQ(run.est.size(), run.frames - 4);
+  for (const StampedPose& s : run.est) EXPECT_TRUE(s.index < 30 || s.index > 33) << s.index;
+  const double ate = ate_rmse(run.gt, run.est);
+  RecordProperty("ate_rmse_mm", std::to_string(1e3 * ate));
+  EXPECT_LE(ate, 0.01);
 }
 
 // Honest failure: on the orbit whose speed grows until tracking must break,

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "objscan/core/trajectory.h"
 #include "objscan/eval/trajectory_eval.h"
@@ -37,11 +40,16 @@ struct SynthRun {
   std::optional<LossInfo> loss;     // if lost
   std::size_t frames = 0;           // frames given to the tracker
   std::size_t rejected = 0;         // frames that failed validation
+  std::vector<std::pair<std::int64_t, LossReason>> rejections;  // which, and why
 };
+
+// Called with each rendered frame before it is tracked (to corrupt some).
+using FrameHook = std::function<void(std::size_t i, RgbdFrame& frame, const synth::SequenceRenderer& renderer)>;
 
 // Renders `path_name` through `scene_name` at 320x240 and tracks it.
 inline SynthRun run_synth(const std::string& scene_name, const std::string& path_name, const synth::PathOptions& path,
-                          const synth::NoiseOptions& noise, const TrackerOptions& options, std::uint64_t seed = 1) {
+                          const synth::NoiseOptions& noise, const TrackerOptions& options, std::uint64_t seed = 1,
+                          const FrameHook& hook = {}) {
   const PinholeCamera camera = PinholeCamera::primesense().scaled(0.5);
   synth::SequenceRenderer renderer(synth::make_scene(scene_name), synth::make_path(path_name, path), camera, noise, {},
                                    seed);
@@ -52,9 +60,13 @@ inline SynthRun run_synth(const std::string& scene_name, const std::string& path
   synth::RenderBuffers scratch;
   for (std::size_t i = 0; i < renderer.size(); ++i) {
     renderer.render(i, frame, scratch);
+    if (hook) hook(i, frame, renderer);
     const FrameReport& r = tracker.track(frame);
     ++run.frames;
-    if (!r.accepted) ++run.rejected;
+    if (!r.accepted) {
+      ++run.rejected;
+      run.rejections.emplace_back(r.index, r.verdict.reason);
+    }
     if (r.state == TrackState::kLost) break;
   }
   run.est = tracker.trajectory();

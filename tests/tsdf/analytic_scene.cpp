@@ -139,4 +139,13 @@ void fuse(TsdfVolume& volume, const AnalyticScene& scene, const PinholeCamera& c
   for (const Pose& pose : poses) volume.integrate(scene.render(camera, pose), camera, pose);
 }
 
+const FusedBall& fused_ball() {
+  static const FusedBall ball = [] {
+    FusedBall b{ball_on_floor(), orbit(Eigen::Vector3d(0, 0, 0.2), 0.8, 0.5, 24), TsdfVolume()};
+    fuse(b.volume, b.scene, test_camera(), b.poses);
+    return b;
+  }();
+  return ball;
+}
+
 }  // namespace objscan::tsdf::testing

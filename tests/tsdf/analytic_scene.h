@@ -64,4 +64,13 @@ double best_view_cosine(const AnalyticScene& scene, const PinholeCamera& camera,
 // Renders and fuses every pose into `volume`.
 void fuse(TsdfVolume& volume, const AnalyticScene& scene, const PinholeCamera& camera, const std::vector<Pose>& poses);
 
+// ball_on_floor() fused with default options from a 24-view orbit at
+// test_camera(): built on first use and shared by the test suites of one run.
+struct FusedBall {
+  AnalyticScene scene;
+  std::vector<Pose> poses;
+  TsdfVolume volume;
+};
+const FusedBall& fused_ball();
+
 }  // namespace objscan::tsdf::testing

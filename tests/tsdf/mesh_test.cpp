@@ -70,26 +70,21 @@ std::vector<Eigen::Vector3d> seen_surface_points(const AnalyticScene& s, const P
 class MeshBall : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new AnalyticScene(testing::ball_on_floor());
-    poses_ = new std::vector<Pose>(testing::orbit(Eigen::Vector3d(0, 0, 0.2), 0.8, 0.5, 24));
-    volume_ = new TsdfVolume();
-    testing::fuse(*volume_, *scene_, testing::test_camera(), *poses_);
+    const testing::FusedBall& ball = testing::fused_ball();  // shared with raycast_test.cpp
+    scene_ = &ball.scene;
+    poses_ = &ball.poses;
+    volume_ = &ball.volume;
     mesh_ = new TriangleMesh(volume_->extract_mesh());
   }
-  static void TearDownTestSuite() {
-    delete mesh_;
-    delete volume_;
-    delete poses_;
-    delete scene_;
-  }
-  static AnalyticScene* scene_;
-  static std::vector<Pose>* poses_;
-  static TsdfVolume* volume_;
+  static void TearDownTestSuite() { delete mesh_; }
+  static const AnalyticScene* scene_;
+  static const std::vector<Pose>* poses_;
+  static const TsdfVolume* volume_;
   static TriangleMesh* mesh_;
 };
-AnalyticScene* MeshBall::scene_ = nullptr;
-std::vector<Pose>* MeshBall::poses_ = nullptr;
-TsdfVolume* MeshBall::volume_ = nullptr;
+const AnalyticScene* MeshBall::scene_ = nullptr;
+const std::vector<Pose>* MeshBall::poses_ = nullptr;
+const TsdfVolume* MeshBall::volume_ = nullptr;
 TriangleMesh* MeshBall::mesh_ = nullptr;
 
 TEST_F(MeshBall, VerticesLieOnTheTrueSurface) {

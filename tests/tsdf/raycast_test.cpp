@@ -19,15 +19,10 @@ const double kVoxel = TsdfOptions{}.voxel_size_m;
 class RaycastBall : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new AnalyticScene(testing::ball_on_floor());
-    poses_ = new std::vector<Pose>(testing::orbit(Eigen::Vector3d(0, 0, 0.2), 0.8, 0.5, 24));
-    volume_ = new TsdfVolume();
-    testing::fuse(*volume_, *scene_, testing::test_camera(), *poses_);
-  }
-  static void TearDownTestSuite() {
-    delete volume_;
-    delete poses_;
-    delete scene_;
+    const testing::FusedBall& ball = testing::fused_ball();  // shared with mesh_test.cpp
+    scene_ = &ball.scene;
+    poses_ = &ball.poses;
+    volume_ = &ball.volume;
   }
 
   struct Agreement {
@@ -65,13 +60,13 @@ class RaycastBall : public ::testing::Test {
     return a;
   }
 
-  static AnalyticScene* scene_;
-  static std::vector<Pose>* poses_;
-  static TsdfVolume* volume_;
+  static const AnalyticScene* scene_;
+  static const std::vector<Pose>* poses_;
+  static const TsdfVolume* volume_;
 };
-AnalyticScene* RaycastBall::scene_ = nullptr;
-std::vector<Pose>* RaycastBall::poses_ = nullptr;
-TsdfVolume* RaycastBall::volume_ = nullptr;
+const AnalyticScene* RaycastBall::scene_ = nullptr;
+const std::vector<Pose>* RaycastBall::poses_ = nullptr;
+const TsdfVolume* RaycastBall::volume_ = nullptr;
 
 TEST_F(RaycastBall, DepthAtAnIntegratedPoseMatchesTheFrameWithinAVoxel) {
   for (int k : {0, 7, 13}) {

@@ -87,6 +87,10 @@ class FrameSource {
   virtual bool has_timestamps() const = 0;
   // Whether frames carry world_from_camera_gt (some may still lack it).
   virtual bool has_ground_truth() const = 0;
+  // Whether the colour image is registered to depth (pixel (u, v) of both
+  // sees the same point). False for raw Kinect v1 frames (7-Scenes), whose
+  // colour comes from a second camera; tracking::ColorRegistration maps it.
+  virtual bool color_registered() const { return true; }
 
   // Reads the next frame into `frame`, reusing its image buffers. On kOk and
   // kBadFrame, frame.index and frame.timestamp_s name the frame; on kBadFrame

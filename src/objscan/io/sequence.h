@@ -39,6 +39,7 @@ struct Sequence {
   DepthDecoding depth;          // the layout's depth scale and invalid values
   bool has_timestamps = false;
   bool has_ground_truth = false;
+  bool color_registered = true; // FrameSource::color_registered()
 };
 
 // Applies the options (intrinsics, depth scale, invalid values, ground truth
@@ -59,6 +60,7 @@ class SequenceSource final : public FrameSource {
   std::optional<std::size_t> frame_count() const override { return seq_.frames.size(); }
   bool has_timestamps() const override { return seq_.has_timestamps; }
   bool has_ground_truth() const override { return seq_.has_ground_truth; }
+  bool color_registered() const override { return seq_.color_registered; }
   FrameStatus next(RgbdFrame& frame) override;
   const std::string& message() const override { return message_; }
   void reset() override { next_ = 0; }

@@ -117,6 +117,10 @@ Sequence read_seven_scenes(const fs::path& path, const SourceOptions& options) {
   seq.depth.invalid_raw = {0, 65535};
   seq.has_timestamps = false;
   read_intrinsics_near(seq, folder);
+  // Kinect v1 depth intrinsics mean raw Kinect v1 frames (7-Scenes, and the
+  // 3DMatch scenes taken from it): colour from the second camera, unregistered.
+  const PinholeCamera& c = seq.camera;
+  seq.color_registered = !(c.fx == 585.0 && c.fy == 585.0 && c.cx == 320.0 && c.cy == 240.0);
   list_frames(seq, folder, options.load_ground_truth);
   return seq;
 }

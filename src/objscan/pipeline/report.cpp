@@ -12,6 +12,16 @@ double median(std::vector<double>& v) {
   return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
+namespace {
+
+nlohmann::json color_registration_json(const tracking::ColorRegistration& r) {
+  if (!r.enabled) return "none";
+  const Eigen::Vector3d& t = r.depth_to_color_m;
+  return {{"fx", r.fx}, {"fy", r.fy}, {"cx", r.cx}, {"cy", r.cy}, {"depth_to_color_m", {t.x(), t.y(), t.z()}}};
+}
+
+}  // namespace
+
 nlohmann::json options_json(const ReconstructOptions& options) {
   const tracking::TrackerOptions& t = options.tracker;
   const odometry::OdometryOptions& o = t.odometry;
@@ -27,7 +37,8 @@ nlohmann::json options_json(const ReconstructOptions& options) {
       {"preprocess",
        {{"depth_min_m", t.preprocess.depth_min_m}, {"depth_max_m", t.preprocess.depth_max_m},
         {"bilateral", t.preprocess.bilateral}, {"bilateral_radius_px", t.preprocess.bilateral_radius_px},
-        {"sigma_space_px", t.preprocess.sigma_space_px}, {"sigma_range_m", t.preprocess.sigma_range_m}}},
+        {"sigma_space_px", t.preprocess.sigma_space_px}, {"sigma_range_m", t.preprocess.sigma_range_m},
+        {"color_registration", color_registration_json(t.preprocess.color_registration)}}},
       {"tsdf",
        {{"voxel_size_m", t.tsdf.voxel_size_m}, {"sdf_trunc_m", t.tsdf.sdf_trunc_m}, {"depth_min_m", t.tsdf.depth_min_m},
         {"depth_max_m", t.tsdf.depth_max_m}, {"point_to_plane", t.tsdf.point_to_plane}}},

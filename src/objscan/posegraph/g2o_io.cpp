@@ -57,6 +57,13 @@ class Parser {
  public:
   Parser(const std::filesystem::path& path, std::size_t line) : path_(path), line_(line) {}
 
+  // 's' (appended piecewise: GCC 12 -O3 gives a false -Wrestrict for "'" + std::string(s)).
+  static std::string quoted(std::string_view s) {
+    std::string q(1, '\'');
+    q.append(s);
+    q.push_back('\'');
+    return q;
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw FormatError(path_.string() + ":" + std::to_string(line_) + ": " + what);
   }
@@ -67,14 +74,14 @@ class Parser {
   long long id(std::string_view s) const {
     long long v = 0;
     const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size()) fail("'" + std::string(s) + "' is not a vertex id");
+    if (ec != std::errc() || p != s.data() + s.size()) fail(quoted(s) + " is not a vertex id");
     return v;
   }
   double number(std::string_view s) const {
     double v = 0;
     const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
-      fail("'" + std::string(s) + "' is not a finite number");
+      fail(quoted(s) + " is not a finite number");
     return v;
   }
   // x y z qx qy qz qw starting at fields[at].

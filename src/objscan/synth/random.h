@@ -7,7 +7,7 @@
 //     transforms, because std::uniform_real_distribution and
 //     std::normal_distribution are implementation-defined.
 //
-// The mixer is the splitmix64 finaliser (Steele, Lea, Flood, "Fast splittable
+// The mixer is core/hash.h's mix64, the splitmix64 finaliser (Steele, Lea, Flood, "Fast splittable
 // pseudorandom number generators", OOPSLA 2014).
 #pragma once
 
@@ -16,14 +16,10 @@
 #include <numbers>
 #include <random>
 
+#include "objscan/core/hash.h"
+
 namespace objscan::synth {
 
-inline std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // A key from a key and one more value (order matters).
 inline std::uint64_t hash_combine(std::uint64_t key, std::uint64_t value) {

@@ -20,6 +20,7 @@ void PreprocessOptions::check() const {
           sigma_space_px);
   require(std::isfinite(sigma_range_m) && sigma_range_m > 0.0, "preprocess sigma_range_m must be > 0, got {}",
           sigma_range_m);
+  color_registration.check();
 }
 
 namespace {
@@ -85,6 +86,12 @@ void bilateral_filter(const ImageF& depth_m, const PreprocessOptions& options, I
 }
 
 void preprocess(const RgbdFrame& in, const PreprocessOptions& options, PreprocessedFrame& out) {
+  require(!options.color_registration.enabled, "preprocess: colour registration needs the camera");
+  preprocess(in, PinholeCamera{}, options, out);
+}
+
+void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const PreprocessOptions& options,
+                PreprocessedFrame& out) {
   require(!in.depth_m.empty(), "preprocess: frame {} has no depth", in.index);
   const int w = in.depth_m.width(), h = in.depth_m.height();
   require(in.color.empty() || (in.color.width() == w && in.color.height() == h),
@@ -100,12 +107,21 @@ void preprocess(const RgbdFrame& in, const PreprocessOptions& options, Preproces
     bilateral_filter(out.depth_m, options, out.depth_filtered_m);
   else
     out.depth_filtered_m = out.depth_m;
-  if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h)
-    out.intensity = in.intensity;
-  else if (!in.color.empty())
+  const ColorRegistration& reg = options.color_registration;
+  if (reg.enabled && !in.color.empty()) {
+    register_color(out.depth_m, in.color, camera, reg, out.color);
+    to_intensity(out.color, out.intensity);
+    return;
+  }
+  out.color = ImageRgb8();
+  if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h) {
+    if (reg.enabled) register_intensity(out.depth_m, in.intensity, camera, reg, out.intensity);
+    else out.intensity = in.intensity;
+  } else if (!in.color.empty()) {
     to_intensity(in.color, out.intensity);
-  else
+  } else {
     out.intensity.resize(w, h, 0.0f);
+  }
 }
 
 }  // namespace objscan::tracking

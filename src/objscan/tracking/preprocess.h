@@ -8,8 +8,10 @@
 // frames is the better filter), tracking uses the filtered one.
 #pragma once
 
+#include "objscan/core/camera.h"
 #include "objscan/core/frame.h"
 #include "objscan/core/image.h"
+#include "objscan/tracking/color_registration.h"
 
 namespace objscan::tracking {
 
@@ -20,6 +22,9 @@ struct PreprocessOptions {
   int bilateral_radius_px = 2;    // half-width of the window (5x5 at 2), at 640x480; halved below 400 px wide
   double sigma_space_px = 4.5;    // spatial sigma, pixels (KinectFusion's sigma_s); scaled like the radius
   double sigma_range_m = 0.03;    // range sigma at 1 m depth; grows as z^2 like the sensor's noise
+  // Resample colour onto the depth image's grid (color_registration.h), for
+  // sensors that do not register colour to depth themselves; off by default.
+  ColorRegistration color_registration;
 
   // Throws InvalidArgument naming the field for unusable values.
   void check() const;
@@ -29,11 +34,17 @@ struct PreprocessOptions {
 struct PreprocessedFrame {
   ImageF depth_m;           // gated depth (0 = invalid): what the TSDF integrates
   ImageF depth_filtered_m;  // gated and bilateral-filtered: what odometry uses
-  ImageF intensity;         // [0, 1], from colour if the frame has none
+  ImageF intensity;         // [0, 1], from colour if the frame has none (registered to depth)
+  ImageRgb8 color;          // the registered colour, only with color_registration (else empty)
 };
 
-// Preprocesses `in` into `out` (parallel over rows; deterministic).
-// Throws InvalidArgument if the frame has no depth, or colour of another size.
+// Preprocesses `in` (taken by `camera`, the depth camera) into `out`
+// (parallel over rows; deterministic). Throws InvalidArgument if the frame
+// has no depth, or colour of another size.
+void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const PreprocessOptions& options,
+                PreprocessedFrame& out);
+// The same without colour registration (throws InvalidArgument if the
+// options ask for it: it needs the camera).
 void preprocess(const RgbdFrame& in, const PreprocessOptions& options, PreprocessedFrame& out);
 
 // The bilateral filter alone, on an already gated depth image.

@@ -53,6 +53,9 @@ void TrackerOptions::check() const {
   require(recovery_frames >= 0, "tracker recovery_frames must be >= 0, got {}", recovery_frames);
   require(std::isfinite(min_valid_depth) && min_valid_depth >= 0.0 && min_valid_depth < 1.0,
           "tracker min_valid_depth must be in [0, 1), got {}", min_valid_depth);
+  require(injected_drift.matrix().allFinite() &&
+              (injected_drift.linear() - project_to_so3(injected_drift.linear())).norm() < 1e-6,
+          "tracker injected_drift must be a rigid transform");
 }
 
 Tracker::Tracker(const PinholeCamera& camera, const TrackerOptions& options)
@@ -75,7 +78,14 @@ bool Tracker::initialise(const RgbdFrame& frame) {
 // Fuses the frame at its pose, raycasts the model there; the frame becomes the reference.
 void Tracker::accept(const RgbdFrame& frame, const Pose& world_from_camera, std::int64_t intervals) {
   auto t0 = Clock::now();
-  volume_.integrate(frame, camera_, world_from_camera);
+  if (pre_.color.empty()) {
+    volume_.integrate(frame, camera_, world_from_camera);
+  } else {
+    // Fuse the colour registered to depth (preprocess.h), not the raw one.
+    registered_.depth_m = frame.depth_m;
+    std::swap(registered_.color, pre_.color);
+    volume_.integrate(registered_, camera_, world_from_camera);
+  }
   report_.times.integrate_ms = ms_since(t0);
   t0 = Clock::now();
   volume_.raycast(model_camera_, world_from_camera, model_, raycast_options_);
@@ -115,7 +125,7 @@ const FrameReport& Tracker::track(const RgbdFrame& frame) {
           "tracker: frame {} is {}x{}, the camera {}x{}", frame.index, frame.depth_m.width(), frame.depth_m.height(),
           camera_.width, camera_.height);
   auto t0 = Clock::now();
-  preprocess(frame, options_.preprocess, pre_);
+  preprocess(frame, camera_, options_.preprocess, pre_);
   report_.times.preprocess_ms = ms_since(t0);
   t0 = Clock::now();
   odometry::prepare_frame(pre_.depth_filtered_m, pre_.intensity, camera_, options_.odometry, current_);
@@ -141,7 +151,7 @@ const FrameReport& Tracker::track(const RgbdFrame& frame) {
   Verdict verdict = validate(report_.odometry, options_.odometry.method, static_cast<int>(n), options_.validation);
   if (verdict.ok()) {
     std::swap(current_, reference_);
-    accept(frame, orthonormalised(world_from_reference_ * report_.odometry.ref_from_cur), n);
+    accept(frame, orthonormalised(world_from_reference_ * report_.odometry.ref_from_cur * options_.injected_drift), n);
   } else {
     reject(frame, std::move(verdict));
   }

@@ -48,6 +48,10 @@ struct TrackerOptions {
   int recovery_frames = 10;            // frames to try against the last good pose before the scan is lost
   double min_valid_depth = 0.05;       // a frame with less valid depth (fraction of pixels) is not tracked
   bool constant_velocity = true;       // initialise with the last motion (else identity)
+  // Evaluation only: composed onto every accepted step's estimate
+  // (world_from_cur = world_from_ref * ref_from_cur * injected_drift) to
+  // simulate biased odometry, e.g. to test loop closure. Identity in real use.
+  Pose injected_drift = Pose::Identity();
 
   // Throws InvalidArgument naming the field (and checks the nested options).
   void check() const;
@@ -118,6 +122,7 @@ class Tracker {
   tsdf::TsdfVolume volume_;
   tsdf::RaycastOptions raycast_options_;
   PreprocessedFrame pre_;
+  RgbdFrame registered_;                         // the frame with registered colour (color_registration only)
   odometry::PreparedFrame current_, reference_;  // reference: the last accepted frame
   tsdf::RaycastMaps model_;                      // the model at the last accepted pose
   odometry::OdometryWorkspace workspace_;

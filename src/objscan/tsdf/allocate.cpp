@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "objscan/core/parallel.h"
+#include "objscan/tsdf/float_camera.h"
 #include "objscan/tsdf/volume.h"
 
 namespace objscan::tsdf {
@@ -96,10 +97,7 @@ BandGeometry band_geometry(const TsdfOptions& o, const PinholeCamera& cam, const
   BandGeometry g;
   g.world_from_camera_r = world_from_camera.linear().cast<float>();
   g.camera_in_world = world_from_camera.translation().cast<float>();
-  g.fx = static_cast<float>(cam.fx);
-  g.fy = static_cast<float>(cam.fy);
-  g.cx = static_cast<float>(cam.cx);
-  g.cy = static_cast<float>(cam.cy);
+  detail::set_float_intrinsics(cam, g);
   g.trunc_m = static_cast<float>(o.sdf_trunc_m);
   g.depth_min_m = static_cast<float>(o.depth_min_m);
   g.depth_max_m = static_cast<float>(o.depth_max_m);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "objscan/core/parallel.h"
+#include "objscan/tsdf/float_camera.h"
 #include "objscan/tsdf/raycast_kernel.h"
 #include "objscan/tsdf/volume.h"
 
@@ -18,10 +19,7 @@ detail::RayParams ray_params(const TsdfOptions& vo, const RaycastOptions& ro, co
   p.camera_from_world_r = p.world_from_camera_r.transpose();
   p.inv_voxel = static_cast<float>(1.0 / vo.voxel_size_m);
   p.origin_vox = world_from_camera.translation().cast<float>() * p.inv_voxel;
-  p.fx = static_cast<float>(cam.fx);
-  p.fy = static_cast<float>(cam.fy);
-  p.cx = static_cast<float>(cam.cx);
-  p.cy = static_cast<float>(cam.cy);
+  detail::set_float_intrinsics(cam, p);
   p.trunc_vox = static_cast<float>(vo.sdf_trunc_m / vo.voxel_size_m);
   p.free_block_min = static_cast<std::int16_t>(std::min(kTsdfScale, std::ceil(detail::kFreeBlockVox / p.trunc_vox * kTsdfScale)));
   p.depth_min_m = static_cast<float>(ro.depth_min_m);

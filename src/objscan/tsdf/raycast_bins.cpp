@@ -12,6 +12,7 @@
 
 #include "objscan/core/parallel.h"
 #include "objscan/tsdf/block_pool.h"
+#include "objscan/tsdf/float_camera.h"
 
 namespace objscan::tsdf::detail {
 
@@ -44,7 +45,8 @@ bool project_block(const Projector& p, const Eigen::Vector3i& coords, BlockFootp
     }
   }
   if (zmax < p.depth_min_m || zmin > p.depth_max_m) return false;
-  if (zmin <= 1e-3f) {  // the box reaches behind the camera: it may cover any pixel
+  const bool behind = zmin <= 1e-3f;  // the box reaches behind the camera: it may cover any pixel
+  if (behind) {
     u0 = v0 = 0.0f;
     u1 = p.width;
     v1 = p.height;
@@ -54,6 +56,11 @@ bool project_block(const Projector& p, const Eigen::Vector3i& coords, BlockFootp
   out.tx1 = static_cast<std::int16_t>(std::clamp(static_cast<int>((u1 + 0.5f) / kTilePx), 0, p.tiles_x - 1));
   out.ty0 = static_cast<std::int16_t>(std::clamp(static_cast<int>((v0 + 0.5f) / kTilePx), 0, p.tiles_y - 1));
   out.ty1 = static_cast<std::int16_t>(std::clamp(static_cast<int>((v1 + 0.5f) / kTilePx), 0, p.tiles_y - 1));
+  // The pixel rectangle for the rays' quick test, with half a pixel to spare for rounding.
+  out.u0 = behind ? -1e30f : u0 - 0.5f;
+  out.u1 = behind ? 1e30f : u1 + 0.5f;
+  out.v0 = behind ? -1e30f : v0 - 0.5f;
+  out.v1 = behind ? 1e30f : v1 + 0.5f;
   out.zmin = std::max(zmin, p.depth_min_m);
   out.zmax = std::min(zmax, p.depth_max_m);
   return true;
@@ -64,10 +71,7 @@ Projector make_projector(const PinholeCamera& cam, const Pose& camera_from_world
   Projector p;
   p.r = camera_from_world.linear().cast<float>();
   p.t = camera_from_world.translation().cast<float>();
-  p.fx = static_cast<float>(cam.fx);
-  p.fy = static_cast<float>(cam.fy);
-  p.cx = static_cast<float>(cam.cx);
-  p.cy = static_cast<float>(cam.cy);
+  set_float_intrinsics(cam, p);
   p.width = static_cast<float>(cam.width);
   p.height = static_cast<float>(cam.height);
   // The block's voxel centres span [8b, 8b + 7] voxels, their nearest-voxel

@@ -20,6 +20,7 @@ inline constexpr int kTilePx = 8;  // tiles of kTilePx x kTilePx pixels share on
 struct BlockFootprint {
   std::int16_t tx0 = 0, tx1 = -1, ty0 = 0, ty1 = -1;  // tiles covered (inclusive)
   float zmin = 0.0f, zmax = 0.0f;  // depth range of the block's box, clipped to the ray range
+  float u0 = 0.0f, u1 = 0.0f, v0 = 0.0f, v1 = 0.0f;  // pixel rectangle of its projection (centres at integers), grown by half a pixel
   bool visible = false;
 };
 

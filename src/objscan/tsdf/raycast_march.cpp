@@ -24,6 +24,7 @@ constexpr int kRefineIterations = 1;  // secant steps after bracketing the cross
 struct Ray {
   Eigen::Vector3f o, d, inv_d;  // p(t) = o + t d, voxel units; inv_d = 1 / d per axis
   float t_per_vox;              // metres of depth per voxel travelled
+  float u, v;                   // its pixel
   Eigen::Vector3f at(float t) const { return o + t * d; }
 };
 
@@ -65,10 +66,13 @@ float block_exit(const Ray& ray, float t, int bx, int by, int bz) {
 // The first entry of the ray into a box of the tile's blocks (their cells and
 // a voxel of margin). The list is nearest first by the boxes' smallest depth,
 // which bounds every entry into them: the scan stops at the first farther box.
+// Boxes whose projection misses the pixel are passed over before the slab test.
 float first_entry(const Ray& ray, const TileBlocks& tile, float t_min) {
   float best = 1e30f;
   for (const std::int32_t* b = tile.first; b != tile.last; ++b) {
-    if (tile.footprints[*b].zmin > best) break;
+    const BlockFootprint& f = tile.footprints[*b];
+    if (f.zmin > best) break;
+    if (ray.u < f.u0 || ray.u > f.u1 || ray.v < f.v0 || ray.v > f.v1) continue;  // the pixel is outside its projection
     const Eigen::Vector3f lo = (tile.pool->coords(*b) * kBlockSide).cast<float>() - Eigen::Vector3f::Constant(1.0f);
     best = std::min(best, box_entry(ray, lo, kBlockSide + 2.0f, t_min));
   }
@@ -98,7 +102,7 @@ void shade_hit(VoxelReader& reader, const Eigen::Vector3f& q, bool want_normal, 
   float f[8];
   const VoxelBlock* blocks[8];
   int index[8];
-  if (!reader.load_cell(x0, y0, z0, f, blocks, index)) return;
+  if (!(want_color ? reader.load_cell(x0, y0, z0, f, blocks, index) : reader.load_cell(x0, y0, z0, f))) return;
   const float fx = q.x() - static_cast<float>(x0), fy = q.y() - static_cast<float>(y0),
               fz = q.z() - static_cast<float>(z0);
   if (want_normal) {
@@ -203,6 +207,8 @@ RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile,
   ray.d = p.world_from_camera_r * Eigen::Vector3f((u - p.cx) / p.fx, (v - p.cy) / p.fy, 1.0f) * p.inv_voxel;
   ray.inv_d = ray.d.cwiseInverse();  // +-inf on an axis-parallel ray: the slab tests still hold
   ray.t_per_vox = 1.0f / ray.d.norm();
+  ray.u = u;
+  ray.v = v;
   RayHit hit;
   March m{first_entry(ray, tile, p.depth_min_m), Prev{}, false, tile.intervals};
   const float t1 = std::min(tile.far, p.depth_max_m);

@@ -6,6 +6,7 @@
 #include "objscan/core/parallel.h"
 #include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/voxel_reader.h"
+#include "objscan/tsdf/float_camera.h"
 
 namespace objscan::tsdf {
 
@@ -49,10 +50,7 @@ detail::IntegrateParams detail::make_integrate_params(const TsdfOptions& o, cons
     for (int c = 0; c < 3; ++c) p.r[3 * r + c] = static_cast<float>(camera_from_world.linear()(r, c));
     p.t[r] = static_cast<float>(camera_from_world.translation()(r));
   }
-  p.fx = static_cast<float>(cam.fx);
-  p.fy = static_cast<float>(cam.fy);
-  p.cx = static_cast<float>(cam.cx);
-  p.cy = static_cast<float>(cam.cy);
+  detail::set_float_intrinsics(cam, p);
   p.width = cam.width;
   p.height = cam.height;
   p.planes = prep.planes().data();

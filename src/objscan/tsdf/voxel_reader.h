@@ -54,42 +54,24 @@ class VoxelReader {
 
   // Loads the tsdf of the 8 voxels of the cell whose minimum corner is
   // global voxel (gx, gy, gz), corner c at offset (c & 1, c >> 1 & 1,
-  // c >> 2 & 1). False if a corner is missing or unobserved.
-  // `blocks`/`index` receive where each corner lives.
+  // c >> 2 & 1). False if a corner is missing or unobserved. The last cell
+  // loaded is kept: samples along a ray often fall in the same cell.
+  bool load_cell(int gx, int gy, int gz, float* f) {
+    if (gx != cell_[0] || gy != cell_[1] || gz != cell_[2]) {
+      cell_[0] = gx;
+      cell_[1] = gy;
+      cell_[2] = gz;
+      cell_ok_ = read_cell(gx, gy, gz, cell_f_);
+    }
+    if (!cell_ok_) return false;
+    for (int c = 0; c < 8; ++c) f[c] = cell_f_[c];
+    return true;
+  }
+
+  // As load_cell, and `blocks`/`index` receive where each corner lives.
   bool load_cell(int gx, int gy, int gz, float* f, const VoxelBlock** blocks, int* index) {
-    const int lx = gx & (kBlockSide - 1), ly = gy & (kBlockSide - 1), lz = gz & (kBlockSide - 1);
-    if (lx < kBlockSide - 1 && ly < kBlockSide - 1 && lz < kBlockSide - 1) {
-      const VoxelBlock* b = block(gx >> kBlockShift, gy >> kBlockShift, gz >> kBlockShift);
-      if (b == nullptr) return false;
-      const int i0 = voxel_index(lx, ly, lz);
-      for (int c = 0; c < 8; ++c) {
-        const int i = i0 + (c & 1) + ((c >> 1) & 1) * kBlockSide + ((c >> 2) & 1) * kBlockSide * kBlockSide;
-        if (!observed(*b, i)) return false;
-        f[c] = tsdf_value(b->tsdf[i]);
-        blocks[c] = b;
-        index[c] = i;
-      }
-      return true;
-    }
-    // The cell straddles block borders: look up each of its 2, 4 or 8 blocks
-    // once (block k at offset (k & 1, k >> 1 & 1, k >> 2 & 1) where the axis crosses).
-    const int cross = (lx == kBlockSide - 1) | (ly == kBlockSide - 1) << 1 | (lz == kBlockSide - 1) << 2;
-    const VoxelBlock* cell_blocks[8];
-    for (int k = 0; k < 8; ++k) {
-      if ((k & ~cross) != 0) continue;
-      cell_blocks[k] = block((gx >> kBlockShift) + (k & 1), (gy >> kBlockShift) + ((k >> 1) & 1),
-                             (gz >> kBlockShift) + ((k >> 2) & 1));
-      if (cell_blocks[k] == nullptr) return false;
-    }
-    for (int c = 0; c < 8; ++c) {
-      const VoxelBlock* b = cell_blocks[c & cross];
-      const int i = voxel_index((lx + (c & 1)) & (kBlockSide - 1), (ly + ((c >> 1) & 1)) & (kBlockSide - 1),
-                                (lz + ((c >> 2) & 1)) & (kBlockSide - 1));
-      if (!observed(*b, i)) return false;
-      f[c] = tsdf_value(b->tsdf[i]);
-      blocks[c] = b;
-      index[c] = i;
-    }
+    if (!locate_cell(gx, gy, gz, blocks, index)) return false;
+    for (int c = 0; c < 8; ++c) f[c] = tsdf_value(blocks[c]->tsdf[index[c]]);
     return true;
   }
 
@@ -97,9 +79,7 @@ class VoxelReader {
   bool trilinear(const Eigen::Vector3f& p, float& out) {
     const int x0 = floor_int(p.x()), y0 = floor_int(p.y()), z0 = floor_int(p.z());
     float f[8];
-    const VoxelBlock* blocks[8];
-    int index[8];
-    if (!load_cell(x0, y0, z0, f, blocks, index)) return false;
+    if (!load_cell(x0, y0, z0, f)) return false;
     out = math::trilinear(f, p.x() - static_cast<float>(x0), p.y() - static_cast<float>(y0),
                           p.z() - static_cast<float>(z0));
     return true;
@@ -112,6 +92,81 @@ class VoxelReader {
   }
 
  private:
+  // The tsdf of the cell's 8 corners: one block and fixed offsets in the
+  // usual case, locate_cell where the cell straddles block borders.
+  bool read_cell(int gx, int gy, int gz, float* f) {
+    constexpr int kMask = kBlockSide - 1;
+    const int lx = gx & kMask, ly = gy & kMask, lz = gz & kMask;
+    if (lx < kMask && ly < kMask && lz < kMask && min_weight_ <= 0.0f) {
+      const VoxelBlock* b = block(gx >> kBlockShift, gy >> kBlockShift, gz >> kBlockShift);
+      if (b == nullptr) return false;
+      const std::int16_t* t = b->tsdf + voxel_index(lx, ly, lz);
+      std::int16_t q[8];
+      bool unobserved = false;
+      for (int c = 0; c < 8; ++c) {
+        q[c] = t[kCornerOffset[c]];
+        unobserved |= q[c] == kUnobserved;
+      }
+      if (unobserved) return false;
+      for (int c = 0; c < 8; ++c) f[c] = tsdf_value(q[c]);
+      return true;
+    }
+    const VoxelBlock* blocks[8];
+    int index[8];
+    if (!locate_cell(gx, gy, gz, blocks, index)) return false;
+    for (int c = 0; c < 8; ++c) f[c] = tsdf_value(blocks[c]->tsdf[index[c]]);
+    return true;
+  }
+
+  // The blocks and voxel indices of the cell's 8 corners; false if a corner
+  // is missing or unobserved.
+  bool locate_cell(int gx, int gy, int gz, const VoxelBlock** blocks, int* index) {
+    constexpr int kMask = kBlockSide - 1;
+    const int lx = gx & kMask, ly = gy & kMask, lz = gz & kMask;
+    const int bx = gx >> kBlockShift, by = gy >> kBlockShift, bz = gz >> kBlockShift;
+    if (lx < kMask && ly < kMask && lz < kMask) {  // one block: the usual case
+      const VoxelBlock* b = block(bx, by, bz);
+      if (b == nullptr) return false;
+      const int i0 = voxel_index(lx, ly, lz);
+      bool unobserved = false;
+      for (int c = 0; c < 8; ++c) {
+        index[c] = i0 + kCornerOffset[c];
+        blocks[c] = b;
+        unobserved |= b->tsdf[index[c]] == kUnobserved;
+      }
+      return !unobserved && weights_ok(blocks, index);
+    }
+    // The cell straddles block borders: look up each of its 2, 4 or 8 blocks
+    // once (block k at offset (k & 1, k >> 1 & 1, k >> 2 & 1) where the axis crosses).
+    const int cross = (lx == kMask) | (ly == kMask) << 1 | (lz == kMask) << 2;
+    const VoxelBlock* cell_blocks[8];
+    for (int k = 0; k < 8; ++k) {
+      if ((k & ~cross) != 0) continue;
+      cell_blocks[k] = block(bx + (k & 1), by + ((k >> 1) & 1), bz + ((k >> 2) & 1));
+      if (cell_blocks[k] == nullptr) return false;
+    }
+    const int ix[2] = {lx, (lx + 1) & kMask}, iy[2] = {ly, (ly + 1) & kMask}, iz[2] = {lz, (lz + 1) & kMask};
+    bool unobserved = false;
+    for (int c = 0; c < 8; ++c) {
+      blocks[c] = cell_blocks[c & cross];
+      index[c] = voxel_index(ix[c & 1], iy[(c >> 1) & 1], iz[c >> 2]);
+      unobserved |= blocks[c]->tsdf[index[c]] == kUnobserved;
+    }
+    return !unobserved && weights_ok(blocks, index);
+  }
+
+  bool weights_ok(const VoxelBlock* const* blocks, const int* index) const {
+    if (min_weight_ <= 0.0f) return true;
+    for (int c = 0; c < 8; ++c)
+      if (!(blocks[c]->weight[index[c]] > min_weight_)) return false;
+    return true;
+  }
+
+  // Voxel index offsets of the corners of a cell within one block.
+  static constexpr int kCornerOffset[8] = {0, 1, kBlockSide, kBlockSide + 1, kBlockSide * kBlockSide,
+                                           kBlockSide * kBlockSide + 1, kBlockSide * kBlockSide + kBlockSide,
+                                           kBlockSide * kBlockSide + kBlockSide + 1};
+
   const BlockHash& hash_;
   const BlockPool& pool_;
   float min_weight_;
@@ -126,6 +181,9 @@ class VoxelReader {
   const VoxelBlock* block_ = nullptr;
   std::int16_t min_tsdf_ = kNoSurface;
   Cached cache_[kCacheSlots];
+  int cell_[3] = {kBlockCoordMax * kBlockSide, 0, 0};  // the last cell loaded (none yet)
+  bool cell_ok_ = false;
+  float cell_f_[8] = {};
 };
 
 }  // namespace objscan::tsdf::detail

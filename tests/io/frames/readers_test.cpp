@@ -78,6 +78,7 @@ TEST(SevenScenesReader, FixtureWithGapInvalidValueAndPoses) {
   const auto src = open_frame_source(io_fixture("sevenscenes_tiny"));
   EXPECT_EQ(src->format_name(), "7scenes");
   EXPECT_DOUBLE_EQ(src->camera().fx, 14.0);
+  EXPECT_TRUE(src->color_registered());  // its own intrinsics file: not a raw Kinect v1 sequence
   EXPECT_FALSE(src->has_timestamps());
   EXPECT_TRUE(src->has_ground_truth());
   const auto frames = read_all(*src);
@@ -183,6 +184,7 @@ TEST(RealData, SevenScenesRedkitchen) {
   EXPECT_EQ(src->format_name(), "7scenes");
   EXPECT_EQ(src->frame_count(), 500u);
   EXPECT_EQ(src->camera(), (PinholeCamera{585, 585, 320, 240, 640, 480}));
+  EXPECT_FALSE(src->color_registered());  // raw Kinect v1: colour from the second camera
   RgbdFrame f;
   ASSERT_EQ(src->next(f), FrameStatus::kOk) << src->message();
   EXPECT_EQ(f.index, 0);
@@ -206,6 +208,7 @@ TEST(RealData, ThreeDMatchFrames) {
   const auto src = open_frame_source(dir);  // the scene folder: opens its one sequence
   EXPECT_EQ(src->format_name(), "7scenes");
   EXPECT_NEAR(src->camera().fx, 570.342205, 1e-9);
+  EXPECT_TRUE(src->color_registered());  // not Kinect v1 intrinsics
   const auto frames = read_all(*src);
   ASSERT_EQ(frames.size(), 5u);
   const std::int64_t expected[] = {0, 1, 2, 116, 422};

@@ -1,0 +1,104 @@
+#include "objscan/hifi/options.h"
+
+#include <cmath>
+
+#include "objscan/core/error.h"
+#include "objscan/pipeline/report.h"
+
+namespace objscan::hifi {
+
+namespace {
+
+nlohmann::json matrix_json(const Pose& p) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) a.push_back(p.matrix()(r, c));
+  return a;
+}
+
+}  // namespace
+
+void FragmentOptions::check() const {
+  require(frames_per_fragment >= 2, "hifi fragment frames_per_fragment must be >= 2, got {}", frames_per_fragment);
+  require(keyframe_interval >= 1, "hifi fragment keyframe_interval must be >= 1, got {}", keyframe_interval);
+  require(std::isfinite(preference_loop_closure) && preference_loop_closure > 0.0,
+          "hifi fragment preference_loop_closure must be > 0, got {}", preference_loop_closure);
+  require(std::isfinite(max_correspondence_distance_m) && max_correspondence_distance_m > 0.0,
+          "hifi fragment max_correspondence_distance_m must be > 0, got {}", max_correspondence_distance_m);
+  require(std::isfinite(max_loop_correction_m) && max_loop_correction_m > 0.0,
+          "hifi fragment max_loop_correction_m must be > 0, got {}", max_loop_correction_m);
+  require(std::isfinite(max_loop_correction_deg) && max_loop_correction_deg > 0.0,
+          "hifi fragment max_loop_correction_deg must be > 0, got {}", max_loop_correction_deg);
+  require(max_cloud_points >= 1000, "hifi fragment max_cloud_points must be >= 1000, got {}", max_cloud_points);
+  require(std::isfinite(cloud_voxel_m) && cloud_voxel_m > 0.0, "hifi fragment cloud_voxel_m must be > 0, got {}",
+          cloud_voxel_m);
+}
+
+void HifiOptions::check() const {
+  tracker.check();
+  fragment.check();
+  scene.check();
+  require(threads >= 0, "hifi threads must be >= 0, got {}", threads);
+}
+
+nlohmann::json fragment_options_json(const HifiOptions& o) {
+  pipeline::ReconstructOptions r;
+  r.tracker = o.tracker;
+  r.max_frames = o.max_frames;
+  r.threads = o.threads;
+  nlohmann::json j = pipeline::options_json(r);
+  j.erase("prefetch");
+  j.erase("anchor_to_ground_truth");
+  j["injected_drift"] = matrix_json(o.tracker.injected_drift);
+  const FragmentOptions& f = o.fragment;
+  j["fragment"] = {{"frames_per_fragment", f.frames_per_fragment},
+                   {"keyframe_interval", f.keyframe_interval},
+                   {"loop_closures", f.loop_closures},
+                   {"preference_loop_closure", f.preference_loop_closure},
+                   {"max_correspondence_distance_m", f.max_correspondence_distance_m},
+                   {"max_loop_correction_m", f.max_loop_correction_m},
+                   {"max_loop_correction_deg", f.max_loop_correction_deg},
+                   {"max_cloud_points", f.max_cloud_points},
+                   {"cloud_voxel_m", f.cloud_voxel_m}};
+  return j;
+}
+
+nlohmann::json scene_options_json(const scene::SceneRegistrationOptions& s) {
+  const posegraph::LmOptions& lm = s.lm;
+  return {{"voxel_size", s.voxel_size},
+          {"global_method", scene::to_string(s.global_method)},
+          {"normal_radius_factor", s.normal_radius_factor},
+          {"normal_max_nn", s.normal_max_nn},
+          {"fpfh_radius_factor", s.fpfh_radius_factor},
+          {"fpfh_max_nn", s.fpfh_max_nn},
+          {"distance_factor", s.distance_factor},
+          {"icp_method", static_cast<int>(s.icp_method)},
+          {"adjacent_icp_iterations", s.adjacent_icp_iterations},
+          {"ransac_n", s.ransac_n},
+          {"ransac_mutual_filter", s.ransac_mutual_filter},
+          {"ransac_edge_length_similarity", s.ransac_edge_length_similarity},
+          {"ransac_max_iterations", s.ransac_max_iterations},
+          {"ransac_confidence", s.ransac_confidence},
+          {"min_information_ratio", s.min_information_ratio},
+          {"min_loop_fitness", s.min_loop_fitness},
+          {"max_pair_gap", s.max_pair_gap},
+          {"preference_loop_closure", s.preference_loop_closure},
+          {"edge_prune_threshold", s.edge_prune_threshold},
+          {"lm",
+           {{"max_iterations", lm.max_iterations}, {"min_relative_decrease", lm.min_relative_decrease},
+            {"min_step", lm.min_step}, {"initial_lambda", lm.initial_lambda}, {"max_lambda", lm.max_lambda},
+            {"fixed_node", lm.fixed_node}}},
+          {"refine_voxel_factors", s.refine_voxel_factors},
+          {"refine_iterations", s.refine_iterations},
+          {"seed", s.seed}};
+}
+
+nlohmann::json options_json(const HifiOptions& o) {
+  nlohmann::json j = fragment_options_json(o);
+  j["scene"] = scene_options_json(o.scene);
+  j["resume"] = o.resume;
+  j["write_mesh"] = o.write_mesh;
+  return j;
+}
+
+}  // namespace objscan::hifi

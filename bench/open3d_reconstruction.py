@@ -7,7 +7,7 @@ examples/reconstruction_system/run_system.py with the default config
 (icp_method "color", global_registration "ransac", 100 frames per fragment,
 voxel 5 cm), one process per stage (--make, --register, --refine,
 --integrate) so that each stage is timed on its own. objscan runs
-`objscan reconstruct <dataset> --pipeline hifi -o <out> --json` (skipped with
+`objscan reconstruct <dataset> --pipeline hifi -o <out> --json --no-resume` (skipped with
 a message if the binary does not accept --pipeline). The table gives time per
 stage and total, the ratio, and the trajectory differences (ATE: RMSE of the
 camera positions after a least-squares rigid alignment, Horn / Umeyama)
@@ -125,26 +125,12 @@ def open3d_inner_times(work):
 
 
 def stage_times_from_report(report):
-    """Per-stage seconds from objscan's report.json, whatever its exact layout."""
-    out = {}
-    stages = report.get("stages", report.get("timing", {}))
-    if isinstance(stages, dict):
-        for k, v in stages.items():
-            if isinstance(v, (int, float)):
-                out[k] = float(v)
-            elif isinstance(v, dict):
-                for key in ("seconds", "time_s", "wall_s", "time"):
-                    if isinstance(v.get(key), (int, float)):
-                        out[k] = float(v[key])
-                        break
-    elif isinstance(stages, list):
-        for v in stages:
-            if isinstance(v, dict) and "name" in v:
-                for key in ("seconds", "time_s", "wall_s", "time"):
-                    if isinstance(v.get(key), (int, float)):
-                        out[v["name"]] = float(v[key])
-                        break
-    return out
+    """Per-stage seconds from objscan's hifi report.json ("seconds": fragments,
+    registration, refinement, integration, total), named as Open3D's stages."""
+    names = {"fragments": "fragments", "registration": "register", "refinement": "refine",
+             "integration": "integrate", "total": "total"}
+    seconds = report.get("seconds", {})
+    return {names[k]: float(v) for k, v in seconds.items() if k in names}
 
 
 def run_objscan(binary, work):
@@ -154,7 +140,7 @@ def run_objscan(binary, work):
         return None, None
     out = os.path.join(work, "objscan_hifi")
     t0 = time.time()
-    proc = subprocess.run([binary, "reconstruct", DATASET, "--pipeline", "hifi", "-o", out, "--json"],
+    proc = subprocess.run([binary, "reconstruct", DATASET, "--pipeline", "hifi", "-o", out, "--json", "--no-resume"],
                           capture_output=True, text=True)
     wall = time.time() - t0
     if proc.returncode != 0:

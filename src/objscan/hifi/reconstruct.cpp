@@ -7,6 +7,7 @@
 #include "objscan/core/parallel.h"
 #include "objscan/hifi/digest.h"
 #include "objscan/hifi/stages.h"
+#include "objscan/pipeline/reconstruct.h"
 
 namespace objscan::hifi {
 
@@ -16,9 +17,7 @@ HifiResult reconstruct(io::FrameSource& source, const HifiOptions& options, cons
                        const StageCallback& on_progress) {
   options.check();
   const ThreadLimit limit(options.threads);
-  std::error_code ec;
-  fs::create_directories(outdir, ec);
-  if (!fs::is_directory(outdir)) throw_for_file<IoError>(outdir.string(), "cannot create the output folder");
+  pipeline::create_output_folder(outdir);
   const auto t0 = std::chrono::steady_clock::now();
   HifiResult r;
   const std::string input_digest = digest(detail::input_json(source).dump());

@@ -87,13 +87,17 @@ void ReconstructOptions::check() const {
   require(threads >= 0, "reconstruct threads must be >= 0, got {}", threads);
 }
 
+void create_output_folder(const fs::path& outdir) {
+  std::error_code ec;
+  fs::create_directories(outdir, ec);
+  if (!fs::is_directory(outdir)) throw_for_file<IoError>(outdir.string(), "cannot create the output folder");
+}
+
 ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions& options, const fs::path& outdir,
                               const FrameCallback& on_frame) {
   options.check();
   const ThreadLimit limit(options.threads);
-  std::error_code ec;
-  fs::create_directories(outdir, ec);
-  if (!fs::is_directory(outdir)) throw_for_file<IoError>(outdir.string(), "cannot create the output folder");
+  create_output_folder(outdir);
   tracking::Tracker tracker(source.camera(), options.tracker);
   ReconstructResult r;
   StageSamples samples;

@@ -77,6 +77,10 @@ struct ReconstructResult {
 // Called after every frame (for progress): the frame's report and frames read so far.
 using FrameCallback = std::function<void(const tracking::FrameReport&, std::size_t frames_read)>;
 
+// Creates outdir (and its parents) if missing; throws IoError naming it if it
+// cannot. Shared by the fast and the hifi pipeline.
+void create_output_folder(const std::filesystem::path& outdir);
+
 // Reconstructs `source` into outdir (created if missing). Throws for bad
 // options and unreadable input; tracking loss is a result, not an error.
 ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions& options,

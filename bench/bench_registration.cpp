@@ -7,6 +7,7 @@
 // against gt.txt (deg, cm), fitness, RANSAC draws.
 //
 //   BM_Fpfh                  features of both clouds
+//   BM_Match                 mutual nearest-neighbour feature matching (part of BM_Ransac)
 //   BM_Ransac/<open3d>       feature matching + RANSAC (1: Open3D's termination, no refit)
 //   BM_Fgr                   feature matching + tuple test + FGR
 //   BM_Icp/<method>          0 point-to-point, 1 point-to-plane, 2 colored (down clouds, from init)
@@ -25,6 +26,7 @@
 #include "objscan/registration/fgr.h"
 #include "objscan/registration/fpfh.h"
 #include "objscan/registration/icp.h"
+#include "objscan/registration/matching.h"
 #include "objscan/registration/multiscale.h"
 #include "objscan/registration/normals.h"
 #include "objscan/registration/ransac.h"
@@ -144,6 +146,13 @@ void BM_Fpfh(benchmark::State& state) {
   state.counters["points"] = static_cast<double>(p.source.points.size() + p.target.points.size()) / 2.0;
 }
 
+void BM_Match(benchmark::State& state) {
+  const Pair& p = pair();
+  std::size_t n = 0;
+  for (auto _ : state) n = match_features(p.fs, p.ft, true, 9).size();
+  state.counters["correspondences"] = static_cast<double>(n);
+}
+
 void BM_Ransac(benchmark::State& state) {
   const Pair& p = pair();
   RansacOptions o;
@@ -183,6 +192,7 @@ void BM_ColoredIcpMultiScale(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Fpfh)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Match)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Ransac)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Fgr)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Icp)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -24,7 +24,6 @@ Open3D is a peer only, never a dependency of objscan. Run from the source tree:
   bench/open3d_odometry.py [--objscan build/apps/objscan/objscan] [--max-frames 200]
 """
 import argparse
-import glob
 import json
 import os
 import subprocess
@@ -42,6 +41,7 @@ import numpy as np  # noqa: E402
 try:
     import open3d as o3d  # noqa: E402
     import open3d.core as o3c  # noqa: E402
+    from sevenscenes_frames import read_frames  # noqa: E402
 except ImportError:
     sys.exit("open3d_odometry.py: Open3D is not installed (apt-get install python3-open3d; use /usr/bin/python3)")
 
@@ -53,15 +53,8 @@ TRUNC_MULT = 8.0  # dense_slam.py: trunc = 8 voxels
 
 def load_frames(folder, n):
     """Depth (uint16 mm, 65535 -> 0) and colour of the first n frames, with their numbers."""
-    frames = []
-    for depth_path in sorted(glob.glob(os.path.join(folder, "frame-*.depth.png")))[:n]:
-        stem = depth_path[: -len(".depth.png")]
-        depth = np.asarray(o3d.io.read_image(depth_path)).astype(np.uint16)
-        depth[depth == 65535] = 0
-        color = np.asarray(o3d.io.read_image(stem + ".color.jpg"))
-        number = int(os.path.basename(stem)[len("frame-"):])
-        frames.append((number, depth, color))
-    return frames
+    return [(int(os.path.basename(stem)[len("frame-"):]), depth, color)
+            for stem, depth, color in read_frames(folder, n)]
 
 
 def write_log(path, numbers, poses):

@@ -12,7 +12,6 @@ Open3D is a peer only, never a dependency of objscan. Run from the source tree:
   bench/open3d_tsdf.py [--bench build/bench/bench_tsdf] [--mesh-frames 500]
 """
 import argparse
-import glob
 import json
 import os
 import subprocess
@@ -29,6 +28,7 @@ import numpy as np  # noqa: E402
 try:
     import open3d as o3d  # noqa: E402
     import open3d.core as o3c  # noqa: E402
+    from sevenscenes_frames import read_frames  # noqa: E402
 except ImportError:
     sys.exit("open3d_tsdf.py: Open3D is not installed (apt-get install python3-open3d; use /usr/bin/python3)")
 
@@ -53,15 +53,8 @@ def project_to_so3(m):
 
 def load_frames(folder, n):
     """Depth (uint16 mm, 65535 -> 0), colour, and world_from_camera of the first n frames."""
-    frames = []
-    for depth_path in sorted(glob.glob(os.path.join(folder, "frame-*.depth.png")))[:n]:
-        stem = depth_path[: -len(".depth.png")]
-        depth = np.asarray(o3d.io.read_image(depth_path)).astype(np.uint16)
-        depth[depth == 65535] = 0
-        color = np.asarray(o3d.io.read_image(stem + ".color.jpg"))
-        pose = project_to_so3(np.loadtxt(stem + ".pose.txt"))
-        frames.append((depth, color, pose))
-    return frames
+    return [(depth, color, project_to_so3(np.loadtxt(stem + ".pose.txt")))
+            for stem, depth, color in read_frames(folder, n)]
 
 
 def intrinsics(folder):

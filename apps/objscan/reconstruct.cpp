@@ -32,6 +32,7 @@ struct ReconstructArgs {
   std::string intrinsics;
   std::string color_camera = "auto";
   double voxel_m = tsdf::TsdfOptions{}.voxel_size_m;
+  double trunc_m = tracking::default_model_options().sdf_trunc_m;
   double depth_max_m = 3.0;
   double lambda_rgbd = odometry::OdometryOptions{}.lambda_rgbd;
   std::size_t max_frames = 0;
@@ -45,6 +46,7 @@ struct ReconstructArgs {
   int fragment_frames = hifi::FragmentOptions{}.frames_per_fragment;
   int keyframe_interval = hifi::FragmentOptions{}.keyframe_interval;
   double scene_voxel_m = scene::SceneRegistrationOptions{}.voxel_size;
+  double loop_min_overlap = scene::SceneRegistrationOptions{}.min_information_ratio;
   std::string global_method = "ransac";
   std::uint64_t seed = 0;
   bool no_resume = false;
@@ -65,6 +67,7 @@ pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_r
   t.odometry.lambda_rgbd = a.lambda_rgbd;
   t.preprocess.color_registration = tracking::parse_color_registration(color_camera(a, color_registered));
   t.tsdf.voxel_size_m = a.voxel_m;
+  t.tsdf.sdf_trunc_m = a.trunc_m;
   t.tsdf.depth_max_m = t.preprocess.depth_max_m = t.odometry.depth_max_m = a.depth_max_m;
   o.max_frames = a.max_frames;
   o.threads = a.threads;
@@ -86,6 +89,7 @@ hifi::HifiOptions make_hifi_options(const ReconstructArgs& a, bool color_registe
   o.fragment.frames_per_fragment = a.fragment_frames;
   o.fragment.keyframe_interval = a.keyframe_interval;
   o.scene.voxel_size = a.scene_voxel_m;
+  o.scene.min_information_ratio = a.loop_min_overlap;
   o.scene.global_method = scene::parse_global_method(a.global_method);
   o.scene.seed = a.seed;
   o.resume = !a.no_resume;
@@ -116,7 +120,11 @@ void run(const ReconstructArgs& a) {
   else
     make_options(a, true).check();
   const auto src = io::open_frame_source(a.scan, so);
-  if (a.pipeline == "hifi") return run_hifi(*src, a.output, make_hifi_options(a, src->color_registered()), a.json);
+  if (a.pipeline == "hifi") {
+    if (auto lost = run_hifi(*src, a.output, make_hifi_options(a, src->color_registered()), a.json))
+      throw ExitWith{kExitLost, *lost};
+    return;
+  }
   const pipeline::ReconstructOptions options = make_options(a, src->color_registered());
   Progress progress("frames", a.max_frames ? std::optional<std::size_t>(a.max_frames) : src->frame_count());
   const pipeline::ReconstructResult r =
@@ -144,6 +152,7 @@ void add_reconstruct(CLI::App& sub) {
   sub.add_option("--lambda", a->lambda_rgbd, "weight of the photometric term in eq. (1), on unitless (scale-normalised) residuals")
       ->capture_default_str();
   sub.add_option("--voxel", a->voxel_m, "voxel size, metres")->capture_default_str();
+  sub.add_option("--trunc", a->trunc_m, "TSDF truncation distance, metres")->capture_default_str();
   sub.add_option("--depth-max", a->depth_max_m, "ignore depth beyond this, metres")->capture_default_str();
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
@@ -170,6 +179,10 @@ void add_reconstruct(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--global", a->global_method, "hifi: global registration of fragment pairs: ransac, fgr")
       ->check(CLI::IsMember({"ransac", "fgr"}))
+      ->capture_default_str();
+  sub.add_option("--loop-min-overlap", a->loop_min_overlap,
+                 "hifi: accept a global registration of two fragments (a loop closure, or a border where tracking "
+                 "was lost) if its inliers are at least this share of the smaller fragment's points (Open3D: 0.3)")
       ->capture_default_str();
   sub.add_option("--seed", a->seed, "hifi: seed of RANSAC / FGR")->capture_default_str();
   sub.add_flag("--no-resume", a->no_resume, "hifi: redo every stage (else reuse outputs that match input and options)");

@@ -10,7 +10,9 @@
 #include "objscan/core/atomic_file.h"
 #include "objscan/eval/trajectory_eval.h"
 #include "objscan/io/ply.h"
+#include "objscan/io/redwood_writer.h"
 #include "objscan/io/trajectory_io.h"
+#include "hifi/hifi_testing.h"
 #include "testing/testing.h"
 
 namespace objscan::hifi {
@@ -36,6 +38,46 @@ TEST(HifiCli, BadInputIsOneLineAndNoMesh) {
 
   r = run_objscan("reconstruct " + dir.string() + " --pipeline slow -o " + (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.out;
+}
+
+// A scan that loses tracking (eleven blank frames: the default recovery gives
+// up after ten) and registration that accepts nothing (--loop-min-overlap
+// beyond any overlap): the fragments after the gap cannot be placed. Exit 3,
+// one message saying so, mesh.partial.ply and no mesh.ply, a trajectory
+// without the unplaced frames.
+TEST(HifiCli, UnplacedFragmentsExitThreeWithAPartialMesh) {
+  const fs::path dir = objscan::testing::make_temp_dir("hifi_cli_lost");
+  constexpr std::size_t kFrames = 40, kGap = 10, kGapEnd = 21;
+  {
+    synth::PathOptions p = testing::closed_orbit(kFrames);
+    p.speed = static_cast<double>(kFrames) / 117.0;  // synth_test's motion per frame
+    pipeline::testing::SynthSource synth("tabletop", "orbit", p);
+    testing::BlankedSource src(synth, kGap, kGapEnd);
+    io::RedwoodWriter writer(dir / "scan.zip", src.camera());
+    RgbdFrame frame;
+    while (src.next(frame) == io::FrameStatus::kOk) writer.add(frame);
+    writer.close();
+  }
+  fs::create_directories(dir / "out");
+  write_file_atomic(dir / "out" / "mesh.ply", "a stale mesh of an earlier run");
+  const objscan::testing::CliRun r =
+      run_objscan("reconstruct " + (dir / "scan.zip").string() +
+                  " --pipeline hifi --voxel 0.01 --fragment-frames 15 --scene-voxel 0.03 --loop-min-overlap 1000 -o " +
+                  (dir / "out").string());
+  ASSERT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("could not be placed"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("mesh.partial.ply"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "mesh.ply"));
+  EXPECT_GT(io::read_ply_info(dir / "out" / "mesh.partial.ply").face_count, 1000u);
+  const auto report = nlohmann::json::parse(read_file(dir / "out" / "report.json"));
+  EXPECT_EQ(report["status"], "lost");
+  EXPECT_FALSE(report["tracking_losses"].empty());
+  EXPECT_FALSE(report["unplaced"].empty());
+  // The trajectory holds the frames before the gap only.
+  const Trajectory t = io::read_tum_trajectory(dir / "out" / "trajectory.txt");
+  EXPECT_EQ(t.size(), kGap);
+  EXPECT_EQ(report["frames"]["in_trajectory"], t.size());
+  EXPECT_GT(report["frames"]["tracked"].get<std::size_t>(), t.size());
 }
 
 // A slower test (minutes on 2 cores): the whole pipeline on real frames.

@@ -90,9 +90,15 @@ TEST(GlobalRegistration, SameSeedSameResultOnAnyThreadCount) {
     EXPECT_EQ(a.first.iterations, x->first.iterations);
     EXPECT_TRUE(a.second.target_from_source.matrix() == x->second.target_from_source.matrix());
   }
-  // A different seed draws different hypotheses (the comparison above can fail).
-  const auto d = run(2, 6);
-  EXPECT_FALSE(a.first.target_from_source.matrix() == d.first.target_from_source.matrix());
+  // A different seed draws different hypotheses (the comparison above can
+  // fail). Compared before the least-squares refit: from different winners
+  // it can converge to the same fixed point (the same inlier set), bit for bit.
+  RansacOptions o5 = ransac_options(5), o6 = ransac_options(6);
+  o5.refine_iterations = o6.refine_iterations = 0;
+  const RegistrationResult r5 = ransac_on_features(p.source, p.target, p.fs, p.ft, o5);
+  const RegistrationResult r6 = ransac_on_features(p.source, p.target, p.fs, p.ft, o6);
+  EXPECT_FALSE(r5.target_from_source.matrix() == r6.target_from_source.matrix());
+  EXPECT_NE(a.first.iterations, run(2, 6).first.iterations);
 }
 
 TEST(GlobalRegistration, OptionsAreChecked) {

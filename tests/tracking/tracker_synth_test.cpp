@@ -34,16 +34,16 @@ TEST(TrackerSynth, StationaryOrbitWithCarmineNoiseIsWithinOneCentimetre) {
   EXPECT_LE(ate, 0.01);
 }
 
-// Noise off, over the first 80 frames: the whole loop measures 4.3 mm
-// (ICP-only 5.7 mm), above the issue's 2 mm. The per-frame error of the
-// relative motion is ~0.01 deg and ~0.1 mm except in bursts, frames 85-88
-// (0.1 deg) and 108-119 (+1 mm per frame along the camera's x), in every
-// objective; not the voxel size (4 mm: the same), the bilateral filter, the
-// depth range (2 m: the same) or the ICP gates (15 deg, 2 cm: about the
-// same). Under investigation.
+// Noise off, the whole loop (300 frames). With Open3D's 4 cm truncation the
+// loop measured 4.3 mm: where the camera passes the chair, the band was
+// wider than its legs and seat, mixing their two sides, and every objective
+// drifted ~0.3 mm per frame there (frames 85-120). The tracker's 3 cm
+// (tracker.h, default_model_options) removes that. At 640x480 with the
+// default options, as the issue states it (the 320x240 configuration with
+// 8 mm voxels measures 2.1 mm).
 TEST(TrackerSynth, StationaryOrbitWithoutNoiseIsWithinTwoMillimetres) {
   const testing::SynthRun run =
-      run_synth("tabletop", "orbit", orbit_part(80), synth::NoiseOptions::none(), half_resolution_options());
+      run_synth("tabletop", "orbit", orbit_part(300), synth::NoiseOptions::none(), TrackerOptions{}, 1, {}, 1.0);
   ASSERT_FALSE(run.loss) << run.loss->detail;
   const double ate = ate_rmse(run.gt, run.est);
   RecordProperty("ate_rmse_mm", std::to_string(1e3 * ate));

@@ -46,11 +46,12 @@ struct SynthRun {
 // Called with each rendered frame before it is tracked (to corrupt some).
 using FrameHook = std::function<void(std::size_t i, RgbdFrame& frame, const synth::SequenceRenderer& renderer)>;
 
-// Renders `path_name` through `scene_name` at 320x240 and tracks it.
+// Renders `path_name` through `scene_name` at 320x240 (the PrimeSense
+// camera scaled by `resolution`) and tracks it.
 inline SynthRun run_synth(const std::string& scene_name, const std::string& path_name, const synth::PathOptions& path,
                           const synth::NoiseOptions& noise, const TrackerOptions& options, std::uint64_t seed = 1,
-                          const FrameHook& hook = {}) {
-  const PinholeCamera camera = PinholeCamera::primesense().scaled(0.5);
+                          const FrameHook& hook = {}, double resolution = 0.5) {
+  const PinholeCamera camera = PinholeCamera::primesense().scaled(resolution);
   synth::SequenceRenderer renderer(synth::make_scene(scene_name), synth::make_path(path_name, path), camera, noise, {},
                                    seed);
   Tracker tracker(camera, options);

@@ -33,6 +33,8 @@ HifiResult reconstruct(io::FrameSource& source, const HifiOptions& options, cons
   std::string all;
   for (const std::string& d : digests) all += d;
   const std::string scene_digest = detail::run_scene(options, outdir, digest(all), on_progress, r);
+  r.status = detail::hifi_status(r);
+  r.frames_tracked = detail::tracked_frames(r.fragments);
   detail::run_integration(source, options, outdir, scene_digest, on_progress, r);
   r.seconds.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.report = detail::make_report(source, options, r);

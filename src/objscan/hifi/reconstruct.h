@@ -13,7 +13,14 @@
 // * fragment_from_frame(s, last) exactly (Open3D instead starts s+1 one frame
 // later and uses s's last pose as the estimate). After a tracking loss the
 // next fragment starts at the first frame that failed; that border has no
-// odometry (Fragment::lost) and the estimate is only the last pose.
+// odometry (Fragment::lost): stage 2 registers that pair globally (an
+// uncertain edge, never a trusted one) and places the fragment by its best
+// accepted loop closure. After stage 3 (and again after stage 4) the
+// fragments not connected to fragment 0 by kept edges are unplaced: left out
+// of refinement, integration and the trajectory, and listed in the report.
+// Status: "success" (no tracking loss), "partial" (a loss, but every
+// fragment placed: the mesh is whole), "lost" (some fragment unplaced: the
+// placed part's mesh is written as mesh.partial.ply, no mesh.ply).
 //
 // Outputs in outdir (each written atomically):
 //   fragments/fragment_%03d.{ply,json,meta.json}  (fragment_io.h)
@@ -21,8 +28,11 @@
 //   scene/global_registration_optimized.json       after stage 3
 //   scene/refined_registration_optimized.json      after stage 4
 //   scene/*.manifest.json                          digests and stage reports (resume)
-//   mesh.ply, trajectory.txt (TUM), trajectory.log, integrate.manifest.json
-//   report.json   status, per-stage seconds, fragments, loop closures found
+//   mesh.ply (or mesh.partial.ply), trajectory.txt (TUM), trajectory.log
+//                 (placed frames only), integration.manifest.json
+//   report.json   status, per-stage seconds, fragments (tracked frames, lost
+//                 and why, placed), tracking losses, unplaced fragments with
+//                 their frame ranges, loop closures found
 //                 and pruned (in fragments and between them), what was reused,
 //                 options, version, input; written last.
 // Resume (options.resume): a stage whose manifest digest (input, options and
@@ -34,6 +44,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -62,11 +73,14 @@ struct Reused {
 
 struct HifiResult {
   std::vector<Fragment> fragments;
-  std::vector<Pose> world_from_fragment;   // final (refined)
+  std::vector<Pose> world_from_fragment;   // final (refined); meaningless where !placed
+  std::vector<bool> placed;                // per fragment: connected to fragment 0 by kept edges (pose known)
+  std::string status;                      // "success", "partial" or "lost" (reconstruct.h's top)
   nlohmann::json registration, refinement; // the scene stages' reports (SceneRegistrationResult::to_json)
   std::size_t loop_closures_found = 0, loop_closures_pruned = 0;  // inside fragments, all together
   std::size_t lost_borders = 0;            // fragment borders without odometry
-  Trajectory trajectory;                   // every tracked frame, world = fragment 0's first camera
+  Trajectory trajectory;                   // the tracked frames of placed fragments; world = fragment 0's first camera
+  std::size_t frames_tracked = 0;          // tracked frames of all fragments, placed or not
   std::size_t frames_read = 0, frames_unreadable = 0;
   std::size_t mesh_vertices = 0, mesh_triangles = 0;
   StageSeconds seconds;
@@ -79,7 +93,7 @@ struct HifiResult {
 using StageCallback = std::function<void(std::string_view stage, std::size_t done, std::optional<std::size_t> total)>;
 
 // Runs (or resumes) the pipeline on `source` into outdir (created if missing).
-// Throws InvalidArgument for bad options or a scan with no trackable frame,
+// A tracking loss is no error: see status. Throws InvalidArgument for bad options or a scan with no trackable frame,
 // IoError / FormatError for unreadable input; mesh.ply is then not written.
 HifiResult reconstruct(io::FrameSource& source, const HifiOptions& options, const std::filesystem::path& outdir,
                        const StageCallback& on_progress = {});

@@ -70,9 +70,11 @@ std::vector<Pose> chained_poses(const std::vector<Fragment>& fragments) {
   return w;
 }
 
-std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments, const std::vector<Pose>& w) {
+std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments, const std::vector<Pose>& w,
+                                     const std::vector<bool>& placed) {
   std::vector<PosedFrame> out;
   for (std::size_t s = 0; s < fragments.size(); ++s) {
+    if (!placed[s]) continue;
     const Fragment& f = fragments[s];
     for (std::size_t k = 0; k < f.frames.size(); ++k) {
       const FragmentFrame& x = f.frames[k];
@@ -81,6 +83,22 @@ std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments, con
     }
   }
   return out;
+}
+
+std::size_t tracked_frames(const std::vector<Fragment>& fragments) {
+  std::size_t n = 0, last = 0;
+  for (const Fragment& f : fragments)
+    for (const FragmentFrame& x : f.frames)
+      if (n == 0 || x.ordinal > last) ++n, last = x.ordinal;
+  return n;
+}
+
+const char* hifi_status(const HifiResult& r) {
+  for (bool p : r.placed)
+    if (!p) return "lost";
+  for (const Fragment& f : r.fragments)
+    if (f.lost) return "partial";
+  return "success";
 }
 
 }  // namespace objscan::hifi::detail

@@ -23,11 +23,11 @@ json tsdf_json(const tsdf::TsdfOptions& t) {
           {"weight_dropoff", t.weight_dropoff}, {"contour_free_space_weight", t.contour_free_space_weight}};
 }
 
-// The earlier run's mesh counts if its manifest matches `d` and mesh.ply exists.
-std::optional<json> reusable(const fs::path& outdir, const std::string& d, bool write_mesh) {
+// The earlier run's mesh counts if its manifest matches `d` and the mesh exists.
+std::optional<json> reusable(const fs::path& outdir, const std::string& d, const char* mesh_name) {
   std::error_code ec;
   const fs::path manifest = outdir / "integration.manifest.json";
-  if (!fs::exists(manifest, ec) || (write_mesh && !fs::exists(outdir / "mesh.ply", ec))) return std::nullopt;
+  if (!fs::exists(manifest, ec) || (mesh_name && !fs::exists(outdir / mesh_name, ec))) return std::nullopt;
   try {
     const json j = json::parse(read_file(manifest));
     if (j.at("digest") != d) return std::nullopt;
@@ -64,16 +64,28 @@ tsdf::TsdfVolume integrate(io::FrameSource& source, const HifiOptions& o, const 
 
 }  // namespace
 
+const char* mesh_file_name(const HifiOptions& o, const HifiResult& r) {
+  if (!o.write_mesh) return nullptr;
+  return r.status == "lost" ? "mesh.partial.ply" : "mesh.ply";
+}
+
 void run_integration(io::FrameSource& source, const HifiOptions& o, const fs::path& outdir,
                      const std::string& scene_digest, const StageCallback& cb, HifiResult& r) {
-  const std::vector<PosedFrame> posed = posed_frames(r.fragments, r.world_from_fragment);
+  const std::vector<PosedFrame> posed = posed_frames(r.fragments, r.world_from_fragment, r.placed);
   r.trajectory.clear();
   for (const PosedFrame& f : posed) r.trajectory.push_back(f.pose);
   io::write_tum_trajectory(outdir / "trajectory.txt", r.trajectory);
   io::write_log_trajectory(outdir / "trajectory.log", r.trajectory);
-  const std::string d = digest(scene_digest + tsdf_json(o.tracker.tsdf).dump() + (o.write_mesh ? "mesh" : "none"));
+  const char* mesh_name = mesh_file_name(o, r);
+  // Not whole: no mesh.ply (as the fast pipeline), the placed part in
+  // mesh.partial.ply; an earlier run's mesh of the other kind is removed.
+  std::error_code ec;
+  fs::remove(outdir / (r.status == "lost" ? "mesh.ply" : "mesh.partial.ply"), ec);
+  const json placed = r.placed;
+  const std::string d = digest(scene_digest + tsdf_json(o.tracker.tsdf).dump() + (mesh_name ? mesh_name : "none") +
+                               placed.dump());
   if (o.resume) {
-    if (const std::optional<json> done = reusable(outdir, d, o.write_mesh)) {
+    if (const std::optional<json> done = reusable(outdir, d, mesh_name)) {
       r.reused.integration = true;
       r.mesh_vertices = done->at("vertices").get<std::size_t>();
       r.mesh_triangles = done->at("triangles").get<std::size_t>();
@@ -82,9 +94,9 @@ void run_integration(io::FrameSource& source, const HifiOptions& o, const fs::pa
   }
   const auto t0 = std::chrono::steady_clock::now();
   const tsdf::TsdfVolume volume = integrate(source, o, posed, cb);
-  if (o.write_mesh) {
+  if (mesh_name) {
     const TriangleMesh mesh = volume.extract_mesh();
-    io::write_ply(outdir / "mesh.ply", mesh);
+    io::write_ply(outdir / mesh_name, mesh);
     r.mesh_vertices = mesh.vertices.size();
     r.mesh_triangles = mesh.triangles.size();
   }

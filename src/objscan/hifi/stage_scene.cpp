@@ -17,6 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Version of the scene rules that are not options (see run_scene).
+constexpr const char* kSceneRules = "scene-rules-2: unchained borders global, unplaced fragments out";
+
 double s_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // A stage's manifest: its digest and report.
@@ -86,8 +89,11 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
                             {"refine_iterations", reg_options["refine_iterations"]}};
   reg_options.erase("refine_voxel_factors");
   reg_options.erase("refine_iterations");
-  const std::string d_reg = digest(fragments_digest + reg_options.dump());
+  // kSceneRules names the rules that are no option (a lost border registered
+  // globally, unplaced fragments left out): outputs of other rules are stale.
+  const std::string d_reg = digest(fragments_digest + reg_options.dump() + kSceneRules);
   const std::string d_ref = digest(d_reg + ref_options.dump());
+  r.placed.assign(r.fragments.size(), true);
   if (r.fragments.size() < 2) {
     r.registration = r.refinement = {{"skipped", "one fragment"}};
     return d_ref;
@@ -100,7 +106,8 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
   const std::size_t n = r.fragments.size();
   std::vector<scene::FragmentInput> inputs;
   inputs.reserve(n);
-  for (std::size_t s = 0; s < n; ++s) inputs.push_back({r.fragments[s].cloud, initial[s]});
+  for (std::size_t s = 0; s < n; ++s)
+    inputs.push_back({r.fragments[s].cloud, initial[s], s == 0 || !r.fragments[s - 1].lost});
 
   if (o.resume) {
     if (auto done = reuse(ref_manifest, ref_graph, d_ref, n)) {
@@ -110,6 +117,7 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
       r.registration = m ? m->report : json(nullptr);
       r.refinement = done->second;
       r.world_from_fragment = done->first.nodes;
+      r.placed = scene::placed_fragments(done->first);
       return d_ref;
     }
   }
@@ -138,6 +146,7 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
   posegraph::write_pose_graph(ref_graph, refined.graph);
   write_manifest(ref_manifest, d_ref, r.refinement, r.seconds.refinement);
   r.world_from_fragment = refined.graph.nodes;
+  r.placed = refined.placed;
   return d_ref;
 }
 

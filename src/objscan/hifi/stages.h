@@ -23,19 +23,33 @@ std::vector<std::string> run_fragments(io::FrameSource& source, const HifiOption
 std::vector<Pose> chained_poses(const std::vector<Fragment>& fragments);
 
 // Stages 2-4: fills r.registration, r.refinement, r.world_from_fragment,
-// r.reused; returns the digest of stage 4's outputs.
+// r.placed, r.reused; returns the digest of stage 4's outputs.
 std::string run_scene(const HifiOptions& o, const std::filesystem::path& outdir, const std::string& fragments_digest,
                       const StageCallback& cb, HifiResult& r);
 
-// The trajectory: every tracked frame once (a shared border frame from the
-// earlier fragment), world_from_fragment * fragment_from_frame, by ordinal.
+// The trajectory: every tracked frame of a placed fragment once (a shared
+// border frame from the earlier fragment), world_from_fragment *
+// fragment_from_frame, by ordinal; the frames of unplaced fragments are left
+// out (their pose is unknown).
 struct PosedFrame {
   std::size_t ordinal = 0;
   StampedPose pose;
 };
-std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments, const std::vector<Pose>& world_from_fragment);
+std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments,
+                                     const std::vector<Pose>& world_from_fragment, const std::vector<bool>& placed);
 
-// Stage 5: integrates, writes mesh.ply and the trajectories; fills r.trajectory, mesh counts.
+// Frames tracked in all fragments, each once (placed or not).
+std::size_t tracked_frames(const std::vector<Fragment>& fragments);
+
+// "success" (no tracking loss, all placed), "partial" (a loss, all placed)
+// or "lost" (some fragment not placed), from r.fragments and r.placed.
+const char* hifi_status(const HifiResult& r);
+
+// Stage 5: integrates the placed fragments' frames, writes mesh.ply (status
+// "lost": mesh.partial.ply, and a stale mesh.ply is removed) and the
+// trajectories; fills r.trajectory, mesh counts. Needs r.status.
+// The mesh's file name in outdir (nullptr without write_mesh).
+const char* mesh_file_name(const HifiOptions& o, const HifiResult& r);
 void run_integration(io::FrameSource& source, const HifiOptions& o, const std::filesystem::path& outdir,
                      const std::string& scene_digest, const StageCallback& cb, HifiResult& r);
 

@@ -72,19 +72,28 @@ std::string num(double x) { return fmt::format("{}", x); }
 
 }  // namespace
 
-Trajectory read_tum_trajectory(const fs::path& path) {
+// The poses of a text trajectory: parse(reader, line, count) turns each
+// non-blank, non-comment line (and any lines after it that it reads) into one.
+template <typename Parse>
+Trajectory read_poses(const fs::path& path, const char* what, Parse parse) {
   const std::string text = read_file(path);
   LineReader reader(text);
   Trajectory traj;
   std::string_view line;
   while (reader.next(line)) {
     if (detail::is_blank_or_comment(line)) continue;
-    StampedPose p = parse_tum_line(path, reader.line_number(), line);
-    p.index = static_cast<std::int64_t>(traj.size());
-    traj.push_back(p);
+    traj.push_back(parse(reader, line, traj.size()));
   }
-  if (traj.empty()) throw_for_file(path.string(), "no poses (empty TUM trajectory)");
+  if (traj.empty()) throw_for_file(path.string(), "no poses (empty {} trajectory)", what);
   return traj;
+}
+
+Trajectory read_tum_trajectory(const fs::path& path) {
+  return read_poses(path, "TUM", [&](LineReader& reader, std::string_view line, std::size_t count) {
+    StampedPose p = parse_tum_line(path, reader.line_number(), line);
+    p.index = static_cast<std::int64_t>(count);
+    return p;
+  });
 }
 
 void write_tum_trajectory(const fs::path& path, const Trajectory& traj) {
@@ -101,12 +110,7 @@ void write_tum_trajectory(const fs::path& path, const Trajectory& traj) {
 }
 
 Trajectory read_log_trajectory(const fs::path& path) {
-  const std::string text = read_file(path);
-  LineReader reader(text);
-  Trajectory traj;
-  std::string_view line;
-  while (reader.next(line)) {
-    if (detail::is_blank_or_comment(line)) continue;
+  return read_poses(path, ".log", [&](LineReader& reader, std::string_view line, std::size_t) {
     const auto fields = detail::split_fields(line);
     std::int64_t ids[3];
     if (fields.size() != 3 || !detail::parse_integer(fields[0], ids[0]) ||
@@ -117,10 +121,8 @@ Trajectory read_log_trajectory(const fs::path& path) {
     p.index = ids[0];
     p.timestamp_s = static_cast<double>(ids[0]);
     p.world_from_camera = pose_from_matrix(read_matrix_rows(path, reader));
-    traj.push_back(p);
-  }
-  if (traj.empty()) throw_for_file(path.string(), "no poses (empty .log trajectory)");
-  return traj;
+    return p;
+  });
 }
 
 void write_log_trajectory(const fs::path& path, const Trajectory& traj) {

@@ -67,43 +67,47 @@ class Reader {
   const std::string& source_;
 };
 
-PoseGraph from_objscan_json(const nlohmann::json& j, const Reader& rd) {
-  if (rd.field(j, "version", "version") != 1) rd.fail("version", "unsupported version " + j["version"].dump());
+// The "nodes" and "edges" arrays, each element read by the format's function
+// (called with the element and where it is, e.g. "edges[3]").
+template <typename ReadNode, typename ReadEdge>
+PoseGraph read_arrays(const nlohmann::json& j, const Reader& rd, ReadNode read_node, ReadEdge read_edge) {
   PoseGraph g;
   const nlohmann::json& nodes = rd.field(j, "nodes", "nodes");
   const nlohmann::json& edges = rd.field(j, "edges", "edges");
   if (!nodes.is_array() || !edges.is_array()) rd.fail("nodes/edges", "expected arrays");
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const std::string w = "nodes[" + std::to_string(k) + "]";
-    g.nodes.push_back(rd.pose(rd.field(nodes[k], "world_from_node", w), w + ".world_from_node", false));
-  }
+  for (std::size_t k = 0; k < nodes.size(); ++k) g.nodes.push_back(read_node(nodes[k], "nodes[" + std::to_string(k) + "]"));
   for (std::size_t k = 0; k < edges.size(); ++k) {
-    const std::string w = "edges[" + std::to_string(k) + "]";
-    const nlohmann::json& e = edges[k];
-    PoseGraphEdge edge;
-    edge.i = rd.integer(rd.field(e, "i", w), w + ".i");
-    edge.j = rd.integer(rd.field(e, "j", w), w + ".j");
-    edge.i_from_j = rd.pose(rd.field(e, "i_from_j", w), w + ".i_from_j", false);
-    edge.information = rd.matrix<6>(rd.field(e, "information", w), w + ".information", false);
-    edge.uncertain = e.value("uncertain", false);
-    edge.confidence = e.value("confidence", 1.0);
+    PoseGraphEdge edge = read_edge(edges[k], "edges[" + std::to_string(k) + "]");
+    edge.uncertain = edges[k].value("uncertain", false);
+    edge.confidence = edges[k].value("confidence", 1.0);
     g.edges.push_back(edge);
   }
   return g;
 }
 
+PoseGraph from_objscan_json(const nlohmann::json& j, const Reader& rd) {
+  if (rd.field(j, "version", "version") != 1) rd.fail("version", "unsupported version " + j["version"].dump());
+  const auto node = [&](const nlohmann::json& n, const std::string& w) {
+    return rd.pose(rd.field(n, "world_from_node", w), w + ".world_from_node", false);
+  };
+  const auto edge = [&](const nlohmann::json& e, const std::string& w) {
+    PoseGraphEdge edge;
+    edge.i = rd.integer(rd.field(e, "i", w), w + ".i");
+    edge.j = rd.integer(rd.field(e, "j", w), w + ".j");
+    edge.i_from_j = rd.pose(rd.field(e, "i_from_j", w), w + ".i_from_j", false);
+    edge.information = rd.matrix<6>(rd.field(e, "information", w), w + ".information", false);
+    return edge;
+  };
+  return read_arrays(j, rd, node, edge);
+}
+
+// Open3D's edge: target_node_id = i, source_node_id = j; its information
+// matrix is brought to ours (pose_graph.h) by the adjoint of j_from_i.
 PoseGraph from_open3d_json(const nlohmann::json& j, const Reader& rd) {
-  PoseGraph g;
-  const nlohmann::json& nodes = rd.field(j, "nodes", "nodes");
-  const nlohmann::json& edges = rd.field(j, "edges", "edges");
-  if (!nodes.is_array() || !edges.is_array()) rd.fail("nodes/edges", "expected arrays");
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const std::string w = "nodes[" + std::to_string(k) + "]";
-    g.nodes.push_back(rd.pose(rd.field(nodes[k], "pose", w), w + ".pose", true));
-  }
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    const std::string w = "edges[" + std::to_string(k) + "]";
-    const nlohmann::json& e = edges[k];
+  const auto node = [&](const nlohmann::json& n, const std::string& w) {
+    return rd.pose(rd.field(n, "pose", w), w + ".pose", true);
+  };
+  const auto edge = [&](const nlohmann::json& e, const std::string& w) {
     PoseGraphEdge edge;
     edge.i = rd.integer(rd.field(e, "target_node_id", w), w + ".target_node_id");
     edge.j = rd.integer(rd.field(e, "source_node_id", w), w + ".source_node_id");
@@ -112,11 +116,9 @@ PoseGraph from_open3d_json(const nlohmann::json& j, const Reader& rd) {
     const Matrix6d ad_inv = se3_adjoint(edge.i_from_j.inverse());
     const Matrix6d m = ad_inv.transpose() * (0.5 * (info + info.transpose())) * ad_inv;
     edge.information = 0.5 * (m + m.transpose());
-    edge.uncertain = e.value("uncertain", false);
-    edge.confidence = e.value("confidence", 1.0);
-    g.edges.push_back(edge);
-  }
-  return g;
+    return edge;
+  };
+  return read_arrays(j, rd, node, edge);
 }
 
 }  // namespace

@@ -60,4 +60,55 @@ inline Eigen::Vector3i pair_bins(const Eigen::Vector4d& f) {
           clamp_bin(kFpfhBinsPerFeature * (f[2] + 1.0) * 0.5)};
 }
 
+// atan2 in float to within 3e-7 rad (about an ulp at pi): the odd polynomial of degree
+// 17 for atan on [0, 1] (Abramowitz and Stegun 4.4.49, |error| <= 2e-8),
+// folded to the octants. Branch-light, no libm call.
+inline float atan2_approx(float y, float x) {
+  constexpr float kPi = 3.14159265358979323846f, kHalfPi = 1.57079632679489661923f;
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  if (hi == 0.0f) return std::signbit(x) ? std::copysign(kPi, y) : std::copysign(0.0f, y);
+  const float z = lo / hi, z2 = z * z;
+  float a = 0.0028662257f;
+  a = a * z2 - 0.0161657367f;
+  a = a * z2 + 0.0429096138f;
+  a = a * z2 - 0.0752896400f;
+  a = a * z2 + 0.1065626393f;
+  a = a * z2 - 0.1420889944f;
+  a = a * z2 + 0.1999355085f;
+  a = a * z2 - 0.3333314528f;
+  a = z + z * z2 * a;                   // atan(lo / hi) in [0, pi / 4]
+  if (ay > ax) a = kHalfPi - a;         // second octant
+  if (std::signbit(x)) a = kPi - a;     // left half-plane
+  return std::copysign(a, y);
+}
+
+// The three bins of a pair (as pair_bins(pair_features(...))) in float with
+// atan2_approx: the same bins except for pairs whose feature lies within
+// float rounding (~3e-7) of a bin edge or whose roles tie within rounding.
+inline Eigen::Vector3i pair_bins_fast(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Eigen::Vector3f& p2,
+                                      const Eigen::Vector3f& n2) {
+  constexpr float kBins = kFpfhBinsPerFeature, kInvTwoPi = 0.159154943091895335769f, kPi = 3.14159265358979323846f;
+  const auto bin = [](float x) { return std::min(static_cast<int>(std::max(x, 0.0f)), kFpfhBinsPerFeature - 1); };
+  Eigen::Vector3f d = p2 - p1;
+  const float len2 = d.squaredNorm();
+  if (len2 == 0.0f) return Eigen::Vector3i::Constant(kFpfhBinsPerFeature / 2);  // all-zero features
+  const float inv_len = 1.0f / std::sqrt(len2);
+  const float a1 = n1.dot(d) * inv_len, a2 = n2.dot(d) * inv_len;
+  // Open3D's acos(|a1|) > acos(|a2|), i.e. |a1| < |a2|: n2 becomes the source.
+  const bool swap = std::abs(a1) < std::abs(a2);
+  const Eigen::Vector3f& u = swap ? n2 : n1;
+  const Eigen::Vector3f& m = swap ? n1 : n2;
+  if (swap) d = -d;
+  const float phi = swap ? -a2 : a1;
+  Eigen::Vector3f v = d.cross(u);
+  const float vn2 = v.squaredNorm();
+  if (vn2 == 0.0f) return Eigen::Vector3i::Constant(kFpfhBinsPerFeature / 2);
+  v *= 1.0f / std::sqrt(vn2);
+  const Eigen::Vector3f w = u.cross(v);
+  const float theta = atan2_approx(w.dot(m), u.dot(m));
+  return {bin(kBins * (theta + kPi) * kInvTwoPi), bin(kBins * (v.dot(m) + 1.0f) * 0.5f),
+          bin(kBins * (phi + 1.0f) * 0.5f)};
+}
+
 }  // namespace objscan::registration

@@ -1,9 +1,13 @@
 #include "objscan/registration/matching.h"
 
 #include <algorithm>
+#include <limits>
+#include <memory>
+#include <span>
 #include <utility>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/parallel_invoke.h>
 
 #include "objscan/core/error.h"
 #include "objscan/core/parallel.h"
@@ -13,11 +17,17 @@ namespace objscan::registration {
 
 namespace {
 
-// nearest[i] = the column of `tree` nearest to queries.col(i) (exact k-d tree search).
-std::vector<std::uint32_t> nearest_columns(const FeatureTree& tree, const Eigen::MatrixXf& queries) {
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// nearest[i] = the column of `tree` nearest to queries.col(i) (exact k-d
+// tree search), the queries issued in `order`: similar features in a row
+// walk the same branches (cache hits).
+std::vector<std::uint32_t> nearest_columns(const FeatureTree& tree, const Eigen::MatrixXf& queries,
+                                           std::span<const std::uint32_t> order) {
   std::vector<std::uint32_t> out(static_cast<std::size_t>(queries.cols()));
-  parallel_for(0, queries.cols(), [&](std::ptrdiff_t i) {
-    out[static_cast<std::size_t>(i)] = tree.nearest(queries.col(i).data());
+  parallel_for(0, static_cast<std::ptrdiff_t>(order.size()), [&](std::ptrdiff_t k) {
+    const std::uint32_t i = order[static_cast<std::size_t>(k)];
+    out[i] = tree.nearest(queries.col(i).data());
   }, 16);
   return out;
 }
@@ -29,16 +39,18 @@ std::vector<std::uint32_t> nearest_columns(const FeatureTree& tree, const Eigen:
 std::pair<Eigen::MatrixXf, Eigen::MatrixXf> principal_axes(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
   const double n = static_cast<double>(a.cols() + b.cols());
   const Eigen::VectorXd mean = (a.cast<double>().rowwise().sum() + b.cast<double>().rowwise().sum()) / n;
+  // The scatter in float (any orthonormal basis keeps distances; this one
+  // need only be near the principal axes), solved in double.
+  const Eigen::VectorXf mean_f = mean.cast<float>();
   Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(a.rows(), a.rows());
   for (const Eigen::MatrixXf* m : {&a, &b}) {
-    const Eigen::MatrixXd c = m->cast<double>().colwise() - mean;
-    cov.noalias() += c * c.transpose();
+    const Eigen::MatrixXf c = m->colwise() - mean_f;
+    cov += (c * c.transpose()).cast<double>();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
   // Eigenvalues ascending: reverse so that the largest-variance axis comes first.
   const Eigen::MatrixXf R = es.eigenvectors().rowwise().reverse().transpose().cast<float>();
-  const Eigen::VectorXf m = mean.cast<float>();
-  return {R * (a.colwise() - m), R * (b.colwise() - m)};
+  return {R * (a.colwise() - mean_f), R * (b.colwise() - mean_f)};
 }
 
 }  // namespace
@@ -51,21 +63,32 @@ std::vector<Correspondence> match_features(const Eigen::MatrixXf& source_feature
   std::vector<Correspondence> one_way;
   if (source_features.cols() == 0 || target_features.cols() == 0) return one_way;
   const auto [source_pa, target_pa] = principal_axes(source_features, target_features);
-  const std::vector<std::uint32_t> s2t = nearest_columns(FeatureTree(target_pa), source_pa);
+  std::unique_ptr<FeatureTree> source_tree, target_tree;
+  tbb::parallel_invoke([&] { source_tree = std::make_unique<FeatureTree>(source_pa); },
+                       [&] { target_tree = std::make_unique<FeatureTree>(target_pa); });
+  const std::vector<std::uint32_t> s2t = nearest_columns(*target_tree, source_pa, source_tree->order());
   one_way.reserve(s2t.size());
   for (std::size_t i = 0; i < s2t.size(); ++i) one_way.push_back({static_cast<std::uint32_t>(i), s2t[i]});
   if (!mutual) return one_way;
-  // The reverse search only for the targets some source point chose.
+  // The reverse search only for the targets some source point chose, in
+  // the target tree's order, each seeded with its nearest chooser (usually
+  // the answer: the search then only has to confirm it).
+  const std::size_t nt = static_cast<std::size_t>(target_features.cols());
+  std::vector<std::uint32_t> chooser(nt, kNone);
+  std::vector<float> chooser_d2(nt, std::numeric_limits<float>::infinity());
+  for (std::uint32_t i = 0; i < s2t.size(); ++i) {
+    const std::uint32_t j = s2t[i];
+    const float d2 = (source_pa.col(i) - target_pa.col(j)).squaredNorm();
+    if (d2 < chooser_d2[j]) chooser_d2[j] = d2, chooser[j] = i;
+  }
   std::vector<std::uint32_t> hit;
-  std::vector<char> seen(static_cast<std::size_t>(target_features.cols()), 0);
-  for (auto j : s2t)
-    if (!seen[j]) seen[j] = 1, hit.push_back(j);
-  std::sort(hit.begin(), hit.end());
-  Eigen::MatrixXf hit_features(target_pa.rows(), static_cast<Eigen::Index>(hit.size()));
-  for (std::size_t k = 0; k < hit.size(); ++k) hit_features.col(static_cast<Eigen::Index>(k)) = target_pa.col(hit[k]);
-  const std::vector<std::uint32_t> back = nearest_columns(FeatureTree(source_pa), hit_features);
-  std::vector<std::uint32_t> t2s(static_cast<std::size_t>(target_features.cols()), 0);
-  for (std::size_t k = 0; k < hit.size(); ++k) t2s[hit[k]] = back[k];
+  for (auto j : target_tree->order())
+    if (chooser[j] != kNone) hit.push_back(j);
+  std::vector<std::uint32_t> t2s(nt, kNone);
+  parallel_for(0, static_cast<std::ptrdiff_t>(hit.size()), [&](std::ptrdiff_t k) {
+    const std::uint32_t j = hit[static_cast<std::size_t>(k)];
+    t2s[j] = source_tree->nearest(target_pa.col(j).data(), chooser[j]);
+  }, 16);
   std::vector<Correspondence> both;
   for (const auto& c : one_way)
     if (t2s[c.target] == c.source) both.push_back(c);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 
 #include "objscan/core/error.h"
 #include "objscan/core/parallel.h"
@@ -15,29 +16,42 @@ namespace objscan::registration {
 
 namespace {
 
+// Leaf size of the target tree: scoring asks only whether (or which) point
+// lies within a small radius, where small leaves prune best.
+constexpr int kScoringLeafSize = 8;
+
 // One scored hypothesis of a batch.
 struct Hypothesis {
-  bool valid = false;  // passed the checkers and was not pruned by the bound
+  bool valid = false;       // passed the checkers and was not pruned by the bound
+  bool rmse_known = false;  // result.inlier_rmse computed (else only the inlier count)
   RegistrationResult result;
 };
 
-// Fitness of T, giving up (valid = false) once `need` inliers are out of reach.
-Hypothesis score(const PointCloud& source, const KdTree& tree, const Pose& T, double max_d, std::size_t need) {
+// Fitness of T over the source points (in a spatially coherent order, so
+// that consecutive queries walk the same branches of the target tree),
+// giving up (valid = false) once `need` inliers are out of reach. Without
+// `rmse`, an inlier only needs some target point within max_d (the search
+// stops at the first): the count is the same, the RMSE is left unknown.
+Hypothesis score(std::span<const Eigen::Vector3f> source, const KdTree& tree, const Pose& T, double max_d,
+                 std::size_t need, bool rmse) {
   const Eigen::Matrix3f R = T.linear().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
-  const std::size_t n = source.points.size();
+  const auto r = static_cast<float>(max_d);
+  const std::size_t n = source.size();
   std::size_t inliers = 0;
   double sse = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (inliers + (n - i) < need) return {};
+    const Eigen::Vector3f q = R * source[i] + t;
     float d2 = 0.0f;
-    if (tree.nearest(R * source.points[i] + t, static_cast<float>(max_d), &d2) >= 0) {
+    if (rmse ? tree.nearest(q, r, &d2) >= 0 : tree.any_within(q, r)) {
       ++inliers;
       sse += d2;
     }
   }
   Hypothesis h;
   h.valid = true;
+  h.rmse_known = rmse;
   h.result.target_from_source = T;
   h.result.inliers = inliers;
   h.result.fitness = n ? static_cast<double>(inliers) / static_cast<double>(n) : 0.0;
@@ -45,10 +59,19 @@ Hypothesis score(const PointCloud& source, const KdTree& tree, const Pose& T, do
   return h;
 }
 
+// The points of the source in the k-d tree's leaf order.
+std::vector<Eigen::Vector3f> in_leaf_order(const PointCloud& cloud) {
+  const KdTree tree(cloud.points);
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(cloud.points.size());
+  for (auto i : tree.order()) out.push_back(cloud.points[i]);
+  return out;
+}
+
 template <int N>
-Hypothesis try_sample(const PointCloud& source, const PointCloud& target, const KdTree& tree,
-                      const std::vector<Correspondence>& corres, const std::uint32_t* pick, const RansacOptions& o,
-                      std::size_t need) {
+Hypothesis try_sample(const PointCloud& source, const PointCloud& target, std::span<const Eigen::Vector3f> ordered,
+                      const KdTree& tree, const std::vector<Correspondence>& corres, const std::uint32_t* pick,
+                      const RansacOptions& o, std::size_t need) {
   Eigen::Matrix<double, 3, N> s, t;
   for (int k = 0; k < N; ++k) {
     const Correspondence& c = corres[pick[k]];
@@ -67,7 +90,7 @@ Hypothesis try_sample(const PointCloud& source, const PointCloud& target, const 
     }
     if (!normals_agree<N>(ns, nt, T, std::cos(o.normal_angle_rad))) return {};
   }
-  return score(source, tree, T, o.max_correspondence_distance, need);
+  return score(ordered, tree, T, o.max_correspondence_distance, need, false);
 }
 
 // Correspondences within max_d under T.
@@ -85,8 +108,9 @@ std::vector<std::uint32_t> inlier_correspondences(const PointCloud& source, cons
 // re-estimation from all inliers of Fischler and Bolles); a refit that loses
 // more than 5% of the fitness is rejected (a guard; the fitness is flat
 // within a few degrees, so it cannot rank refits finely).
-RegistrationResult refine(const PointCloud& source, const PointCloud& target, const KdTree& tree,
-                          const std::vector<Correspondence>& corres, RegistrationResult best, const RansacOptions& o) {
+RegistrationResult refine(const PointCloud& source, const PointCloud& target, std::span<const Eigen::Vector3f> ordered,
+                          const KdTree& tree, const std::vector<Correspondence>& corres, RegistrationResult best,
+                          const RansacOptions& o) {
   for (int it = 0; it < o.refine_iterations; ++it) {
     const auto in = inlier_correspondences(source, target, corres, best.target_from_source, o.max_correspondence_distance);
     if (in.size() < 3) break;
@@ -95,7 +119,7 @@ RegistrationResult refine(const PointCloud& source, const PointCloud& target, co
       s.col(static_cast<Eigen::Index>(k)) = source.points[corres[in[k]].source].cast<double>();
       t.col(static_cast<Eigen::Index>(k)) = target.points[corres[in[k]].target].cast<double>();
     }
-    const Hypothesis h = score(source, tree, fit_rigid(s, t), o.max_correspondence_distance, 0);
+    const Hypothesis h = score(ordered, tree, fit_rigid(s, t), o.max_correspondence_distance, 0, true);
     if (!h.valid || h.result.fitness < 0.95 * best.fitness) break;
     const bool same = h.result.target_from_source.isApprox(best.target_from_source, 1e-12);
     best = h.result;
@@ -129,7 +153,8 @@ RegistrationResult ransac_on_correspondences(const PointCloud& source, const Poi
   if (corres.size() < static_cast<std::size_t>(o.ransac_n)) return best;
   for (const auto& c : corres)
     require(c.source < source.points.size() && c.target < target.points.size(), "ransac: correspondence out of range");
-  const KdTree tree(target.points);
+  const KdTree tree(target.points, kScoringLeafSize);
+  const std::vector<Eigen::Vector3f> ordered = in_leaf_order(source);
   std::mt19937_64 rng(o.seed);
   std::uniform_int_distribution<std::uint32_t> pick(0, static_cast<std::uint32_t>(corres.size() - 1));
   const int n = o.ransac_n;
@@ -137,6 +162,18 @@ RegistrationResult ransac_on_correspondences(const PointCloud& source, const Poi
   long long drawn = 0;
   std::vector<std::uint32_t> picks;
   std::vector<Hypothesis> hyp;
+  // RegistrationResult::better_than (fitness, then RMSE), the RMSEs
+  // computed only when the inlier counts tie (rare).
+  bool best_rmse_known = true;
+  const auto with_rmse = [&](const Pose& T) {
+    return score(ordered, tree, T, o.max_correspondence_distance, 0, true).result;
+  };
+  const auto better = [&](Hypothesis& h) {
+    if (h.result.inliers != best.inliers) return h.result.inliers > best.inliers;
+    if (!best_rmse_known) best = with_rmse(best.target_from_source), best_rmse_known = true;
+    if (!h.rmse_known) h.result = with_rmse(h.result.target_from_source), h.rmse_known = true;
+    return h.result.better_than(best);
+  };
   while (drawn < est_k) {
     // Batches grow 16, 32, ... up to o.batch: early on the best is weak and
     // the bound prunes little, so small batches waste fewer full scorings.
@@ -147,14 +184,15 @@ RegistrationResult ransac_on_correspondences(const PointCloud& source, const Poi
     const std::size_t need = best.inliers;
     parallel_for(0, b, [&](std::ptrdiff_t k) {
       const std::uint32_t* s = picks.data() + k * n;
-      hyp[static_cast<std::size_t>(k)] = n == 3 ? try_sample<3>(source, target, tree, corres, s, o, need)
-                                                : try_sample<4>(source, target, tree, corres, s, o, need);
+      hyp[static_cast<std::size_t>(k)] = n == 3 ? try_sample<3>(source, target, ordered, tree, corres, s, o, need)
+                                                : try_sample<4>(source, target, ordered, tree, corres, s, o, need);
     });
     // In draw order, as the sequential loop would (Open3D's est_k update).
     for (long long k = 0; k < b && drawn + k < est_k; ++k) {
-      const Hypothesis& h = hyp[static_cast<std::size_t>(k)];
-      if (!h.valid || !h.result.better_than(best)) continue;
+      Hypothesis& h = hyp[static_cast<std::size_t>(k)];
+      if (!h.valid || !better(h)) continue;
       best = h.result;
+      best_rmse_known = h.rmse_known;
       const double w = o.open3d_termination
                            ? best.fitness
                            : static_cast<double>(inlier_correspondences(source, target, corres, best.target_from_source,
@@ -169,7 +207,8 @@ RegistrationResult ransac_on_correspondences(const PointCloud& source, const Poi
     drawn += b;
   }
   const int drawn_total = static_cast<int>(std::min(drawn, est_k));
-  if (best.inliers > 0) best = refine(source, target, tree, corres, best, o);
+  if (!best_rmse_known) best = with_rmse(best.target_from_source);
+  if (best.inliers > 0) best = refine(source, target, ordered, tree, corres, best, o);
   best.iterations = drawn_total;
   return best;
 }

@@ -6,7 +6,10 @@
 // in batches from one std::mt19937_64, checked and scored in parallel, and
 // the batch is then reduced in draw order with the sequential algorithm's
 // rules (better = higher fitness, then lower RMSE; the iteration bound
-// log(1 - confidence) / log(1 - w^n) shrinks as results improve).
+// log(1 - confidence) / log(1 - w^n) shrinks as results improve). A
+// hypothesis is scored by its inlier count alone (a source point is an
+// inlier if any target point lies within the distance; scoring stops once
+// the best cannot be beaten); RMSEs are computed only to break ties.
 //
 // Two departures from Open3D, both options: w is the inlier ratio of the
 // correspondences under the best hypothesis (the textbook bound, Fischler

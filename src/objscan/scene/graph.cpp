@@ -1,5 +1,6 @@
 #include "objscan/scene/graph.h"
 
+#include <cassert>
 #include <chrono>
 #include <cstddef>
 #include <utility>
@@ -28,6 +29,27 @@ posegraph::GlobalOptimizationOptions global_options(const SceneRegistrationOptio
 
 }  // namespace
 
+std::vector<bool> placed_fragments(const posegraph::PoseGraph& graph) {
+  const std::size_t n = graph.nodes.size();
+  std::vector<std::vector<int>> neighbours(n);
+  for (const posegraph::PoseGraphEdge& e : graph.edges) {
+    assert(e.i >= 0 && e.j >= 0 && static_cast<std::size_t>(e.i) < n && static_cast<std::size_t>(e.j) < n);
+    neighbours[e.i].push_back(e.j);
+    neighbours[e.j].push_back(e.i);
+  }
+  std::vector<bool> placed(n, false);
+  if (n == 0) return placed;
+  std::vector<int> stack = {0};
+  placed[0] = true;
+  while (!stack.empty()) {
+    const int a = stack.back();
+    stack.pop_back();
+    for (int b : neighbours[a])
+      if (!placed[b]) placed[b] = true, stack.push_back(b);
+  }
+  return placed;
+}
+
 void optimise_graph(std::vector<Pose> nodes, SceneRegistrationResult& result, const SceneRegistrationOptions& options) {
   const long long start = now_ns();
   posegraph::PoseGraph& graph = result.graph;
@@ -50,6 +72,7 @@ void optimise_graph(std::vector<Pose> nodes, SceneRegistrationResult& result, co
   }
   result.optimisation = {};
   if (graph.edges.empty()) {
+    result.placed = placed_fragments(graph);
     result.optimise_seconds = seconds_since(start);
     return;
   }
@@ -67,6 +90,8 @@ void optimise_graph(std::vector<Pose> nodes, SceneRegistrationResult& result, co
   std::size_t kept = 0;
   for (std::size_t e = 0; e < pair_of_edge.size(); ++e)
     if (!pruned[e]) result.pairs[pair_of_edge[e]].confidence = graph.edges[kept++].confidence;
+  // After pruning: a fragment held only by pruned loop closures is not placed.
+  result.placed = placed_fragments(graph);
   result.optimise_seconds = seconds_since(start);
 }
 

@@ -105,6 +105,7 @@ nlohmann::json SceneRegistrationResult::to_json() const {
     pj.push_back({{"source", p.source},
                   {"target", p.target},
                   {"adjacent", p.adjacent},
+                  {"across_lost_border", p.across_lost_border},
                   {"method", p.method},
                   {"accepted", p.accepted},
                   {"pruned", p.pruned},
@@ -117,7 +118,11 @@ nlohmann::json SceneRegistrationResult::to_json() const {
                   {"rejected_because", p.rejected_because},
                   {"seconds", p.seconds}});
   }
+  nlohmann::json unplaced = nlohmann::json::array();
+  for (std::size_t f = 0; f < placed.size(); ++f)
+    if (!placed[f]) unplaced.push_back(f);
   return {{"fragments", graph.nodes.size()},
+          {"unplaced", unplaced},
           {"pairs_tried", pairs.size()},
           {"accepted", accepted},
           {"pruned", pruned},

@@ -49,15 +49,20 @@ SceneRegistrationResult refine_registration(const std::vector<FragmentInput>& fr
 
   SceneRegistrationResult result;
   long long start = now_ns();
+  // Only the edges among placed fragments: the others' poses are unknown.
+  const std::vector<bool> placed = placed_fragments(in);
+  std::vector<posegraph::PoseGraphEdge> edges;
+  for (const posegraph::PoseGraphEdge& e : in.edges)
+    if (placed[e.i] && placed[e.j]) edges.push_back(e);
   std::vector<bool> used(fragments.size(), false);
-  for (const posegraph::PoseGraphEdge& e : in.edges) used[e.i] = used[e.j] = true;
+  for (const posegraph::PoseGraphEdge& e : edges) used[e.i] = used[e.j] = true;
   const auto pyramids = build_pyramids(fragments, used, options);
   result.preprocess_seconds = seconds_since(start);
 
   start = now_ns();
-  result.pairs.resize(in.edges.size());
-  parallel_for(0, static_cast<std::ptrdiff_t>(in.edges.size()), [&](std::ptrdiff_t k) {
-    const posegraph::PoseGraphEdge& e = in.edges[k];
+  result.pairs.resize(edges.size());
+  parallel_for(0, static_cast<std::ptrdiff_t>(edges.size()), [&](std::ptrdiff_t k) {
+    const posegraph::PoseGraphEdge& e = edges[k];
     const int s = e.j, t = e.i;
     const long long pair_start = now_ns();
     // From the optimised relative pose (Open3D starts from the stored edge).
@@ -70,6 +75,7 @@ SceneRegistrationResult refine_registration(const std::vector<FragmentInput>& fr
     p.source = s;
     p.target = t;
     p.adjacent = !e.uncertain;
+    p.across_lost_border = e.uncertain && t == s + 1;
     p.seconds = seconds_since(pair_start);
     result.pairs[k] = std::move(p);
   });

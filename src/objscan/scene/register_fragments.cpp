@@ -24,17 +24,44 @@ std::vector<std::pair<int, int>> pair_list(int n, int max_gap) {
   return out;
 }
 
-// Open3D's node initialisation: fragment 0 where the input puts it, then
-// the adjacent registrations chained, world_from_t = world_from_s (t_from_s)^-1.
-std::vector<Pose> chain_adjacent(const std::vector<FragmentInput>& fragments,
-                                 const std::vector<PairRegistration>& pairs) {
-  std::vector<Pose> nodes(fragments.size(), Pose::Identity());
-  nodes[0] = fragments[0].world_from_fragment;
-  std::vector<const PairRegistration*> adjacent(fragments.size(), nullptr);
-  for (const PairRegistration& p : pairs)
-    if (p.adjacent) adjacent[p.target] = &p;
-  for (std::size_t t = 1; t < fragments.size(); ++t)
-    nodes[t] = nodes[t - 1] * adjacent[t]->result.target_from_source.inverse();
+// The pair's other end if exactly one of its ends is placed, else -1.
+int unplaced_end(const PairRegistration& p, const std::vector<bool>& placed) {
+  if (placed[p.source] == placed[p.target]) return -1;
+  return placed[p.source] ? p.target : p.source;
+}
+
+// The accepted pair that places a new fragment next: a trusted (chained)
+// edge first, in order, so that a chained scan gives Open3D's node
+// initialisation (fragment 0 where the input puts it, then the adjacent
+// registrations chained, world_from_t = world_from_s (t_from_s)^-1); else
+// the loop closure with the largest information(5, 5); nullptr if none.
+const PairRegistration* next_edge(const std::vector<PairRegistration>& pairs, const std::vector<bool>& placed) {
+  const PairRegistration* best = nullptr;
+  for (const PairRegistration& p : pairs) {
+    if (!p.accepted || unplaced_end(p, placed) < 0) continue;
+    if (p.adjacent) return &p;
+    if (!best || p.information(5, 5) > best->information(5, 5)) best = &p;
+  }
+  return best;
+}
+
+// Initial nodes: grown from fragment 0 along accepted edges (next_edge);
+// a fragment no accepted edge reaches keeps the input's guess.
+std::vector<Pose> initial_nodes(const std::vector<FragmentInput>& fragments,
+                                const std::vector<PairRegistration>& pairs) {
+  std::vector<Pose> nodes;
+  for (const FragmentInput& f : fragments) nodes.push_back(f.world_from_fragment);
+  std::vector<bool> placed(fragments.size(), false);
+  placed[0] = true;
+  while (const PairRegistration* p = next_edge(pairs, placed)) {
+    const int s = p->source, t = p->target;
+    const Pose& t_from_s = p->result.target_from_source;
+    if (placed[s])
+      nodes[t] = nodes[s] * t_from_s.inverse();
+    else
+      nodes[s] = nodes[t] * t_from_s;
+    placed[s] = placed[t] = true;
+  }
   return nodes;
 }
 
@@ -46,8 +73,10 @@ SceneRegistrationResult register_fragments(const std::vector<FragmentInput>& fra
   SceneRegistrationResult result;
   if (fragments.empty()) return result;
   const auto list = pair_list(static_cast<int>(fragments.size()), options.max_pair_gap);
+  // (s, s+1) is a trusted odometry pair unless the border was lost.
+  const auto chained = [&](int s, int t) { return t == s + 1 && fragments[t].chained_to_previous; };
   bool need_features = false;
-  for (const auto& [s, t] : list) need_features = need_features || t > s + 1;
+  for (const auto& [s, t] : list) need_features = need_features || !chained(s, t);
   long long start = now_ns();
   const std::vector<PreparedCloud> prepared = prepare_fragments(fragments, options.voxel_size, need_features, options);
   result.preprocess_seconds = seconds_since(start);
@@ -60,17 +89,18 @@ SceneRegistrationResult register_fragments(const std::vector<FragmentInput>& fra
     const auto [s, t] = list[k];
     const long long pair_start = now_ns();
     const Pose odometry = relative_pose(fragments[s].world_from_fragment, fragments[t].world_from_fragment);
-    PairRegistration p = t == s + 1
+    PairRegistration p = chained(s, t)
                              ? register_adjacent(prepared[s], prepared[t], odometry, options)
                              : register_loop_closure(prepared[s], prepared[t], pair_seed(options.seed, s, t), options);
     p.source = s;
     p.target = t;
+    p.across_lost_border = t == s + 1 && !p.adjacent;
     p.seconds = seconds_since(pair_start);
     result.pairs[k] = std::move(p);
   });
   result.pairs_seconds = seconds_since(start);
 
-  optimise_graph(chain_adjacent(fragments, result.pairs), result, options);
+  optimise_graph(initial_nodes(fragments, result.pairs), result, options);
   return result;
 }
 

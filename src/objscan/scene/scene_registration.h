@@ -3,9 +3,12 @@
 // CVPR 2015, sec. 3-5; Open3D's register_fragments / refine_registration):
 //   2. register fragment pairs: adjacent pairs (s, s+1) from the odometry
 //      estimate refined by ICP; non-adjacent pairs by global registration
-//      (FPFH + RANSAC or FGR), accepted by fitness / information tests;
+//      (FPFH + RANSAC or FGR), accepted by fitness / information tests; a
+//      border without odometry (tracking lost, FragmentInput::chained_to_previous
+//      false) is registered like a non-adjacent pair, never trusted;
 //   3. the fragment pose graph (adjacent edges trusted, non-adjacent edges
 //      uncertain) optimised with line processes, false loop closures pruned;
+//      fragments not connected to fragment 0 by the kept edges are unplaced;
 //   4. the kept edges refined by multi-scale coloured ICP (Park 2017) from
 //      the optimised poses, and the graph optimised again.
 // Deterministic for a given input, options (seed) and thread count.
@@ -30,6 +33,12 @@ namespace objscan::scene {
 struct FragmentInput {
   PointCloud cloud;                         // points + normals + colours, in the fragment's frame (its first camera)
   Pose world_from_fragment = Pose::Identity();  // initial estimate from the chained odometry (fragment 0: identity)
+  // The border (s-1, s) has odometry: world_from_fragment is chained to
+  // fragment s-1's. false after a tracking loss: the pose relative to s-1 is
+  // unknown (world_from_fragment only a guess), so the pair (s-1, s) is
+  // registered globally like a non-adjacent pair, an uncertain edge.
+  // Ignored for fragment 0.
+  bool chained_to_previous = true;
 };
 
 enum class GlobalMethod { kRansac, kFgr };
@@ -41,7 +50,8 @@ GlobalMethod parse_global_method(const std::string& name);
 struct PairRegistration {
   int source = 0;                  // fragment index s
   int target = 0;                  // fragment index t (> s)
-  bool adjacent = false;           // t == s + 1: odometry + ICP, a trusted edge
+  bool adjacent = false;           // t == s + 1, border chained: odometry + ICP, a trusted edge
+  bool across_lost_border = false; // t == s + 1, border not chained: registered globally, uncertain
   bool accepted = false;           // passed the tests, an edge of the graph (unless pruned)
   bool pruned = false;             // accepted, then removed by the line process (stage 3 / 4)
   double confidence = 1.0;         // line process l after optimisation (1 for trusted edges, 0 if pruned)
@@ -56,6 +66,9 @@ struct SceneRegistrationResult {
   posegraph::PoseGraph graph;       // nodes world_from_fragment, the accepted edges (after pruning)
   std::vector<PairRegistration> pairs;  // every pair tried (stage 4: each kept edge), in (source, target) order
   posegraph::GlobalOptimizationResult optimisation;
+  // placed[f]: fragment f is connected to fragment 0 through graph.edges, so
+  // its pose is known (placed_fragments); the others' nodes are meaningless.
+  std::vector<bool> placed;
   double preprocess_seconds = 0.0;  // downsampling, normals, FPFH of all fragments
   double pairs_seconds = 0.0;       // registering all pairs (wall, in parallel)
   double optimise_seconds = 0.0;    // global_optimization
@@ -112,9 +125,16 @@ struct SceneRegistrationOptions {
 // Every field, by name (for a report or a resume digest: it follows new fields).
 nlohmann::json to_json(const SceneRegistrationOptions& options);
 
+// Which nodes are connected to node 0 through the graph's edges: the
+// fragments whose pose relative to fragment 0 (the world) is known.
+std::vector<bool> placed_fragments(const posegraph::PoseGraph& graph);
+
 // Stages 2 and 3: registers all pairs, builds and optimises the graph.
 // The graph's nodes start from fragments[0].world_from_fragment chained
-// with the adjacent ICP results (as Open3D); edge (i = t, j = s) measures
+// with the adjacent ICP results (as Open3D); a fragment not chained to its
+// predecessor starts from its strongest accepted loop closure (largest
+// information(5, 5)) to an already placed fragment, or where the input puts
+// it if it has none (then it is not placed). Edge (i = t, j = s) measures
 // t_from_s with information_matrix(source s, target t) (pose_graph.h).
 // Throws InvalidArgument for bad options or an empty cloud.
 SceneRegistrationResult register_fragments(const std::vector<FragmentInput>& fragments,
@@ -131,7 +151,9 @@ SceneRegistrationResult optimise_registrations(std::vector<Pose> nodes, std::vec
 // Stage 4: re-registers the kept edges of `optimised` by multi-scale coloured
 // ICP from the optimised poses, optimises again (nodes start at the
 // optimised poses; loop closures stay uncertain, so the line process can
-// still prune one). Point-to-plane where a cloud has no colours.
+// still prune one). Point-to-plane where a cloud has no colours. Edges
+// between fragments that are not placed (placed_fragments of `optimised`'s
+// graph) are left out: those fragments stay unplaced.
 SceneRegistrationResult refine_registration(const std::vector<FragmentInput>& fragments,
                                             const SceneRegistrationResult& optimised,
                                             const SceneRegistrationOptions& options = {});

@@ -39,10 +39,21 @@ enum class TrackState {
 };
 const char* to_string(TrackState state);
 
+// The tracker's model: Open3D's TSDF defaults but a 3 cm truncation (Open3D:
+// 4 cm). A band wider than a thin part (a chair leg, a seat) mixes its two
+// sides, which biases the model surface that ICP aligns to. Synth orbit, 300
+// frames, 640x480: ATE 2.76 / 1.31 / 0.88 mm (noise off) for 4 / 3 / 2 cm;
+// Carmine noise 1.22 mm at 3 cm; 7-Scenes redkitchen 3.40 / 3.51 / 3.75 cm.
+inline tsdf::TsdfOptions default_model_options() {
+  tsdf::TsdfOptions o;
+  o.sdf_trunc_m = 0.03;
+  return o;
+}
+
 struct TrackerOptions {
   odometry::OdometryOptions odometry;  // the objective (1) and its solver
   PreprocessOptions preprocess;        // depth gating and filtering
-  tsdf::TsdfOptions tsdf;              // the model (its depth range should match preprocess's)
+  tsdf::TsdfOptions tsdf = default_model_options();  // the model (its depth range should match preprocess's)
   ValidationOptions validation;        // when an estimate holds
   double model_scale = 0.5;            // raycast resolution / frame resolution (0.5: 320x240 for 640x480)
   int recovery_frames = 10;            // frames to try against the last good pose before the scan is lost

@@ -79,10 +79,10 @@ struct Benchmark {
   double ceres_cost;  // published, 0.5 * chi2
 };
 
-void check_benchmark(const std::filesystem::path& dir, const Benchmark& b, double tol) {
+void check_benchmark(const std::filesystem::path& dir, const Benchmark& b, double tol, const LmOptions& o = {}) {
   const auto file = dir / "pose_graph/3D" / (std::string(b.name) + ".g2o");
   G2oGraph g = read_g2o(file);
-  const LmResult r = optimize_pose_graph(g.graph);
+  const LmResult r = optimize_pose_graph(g.graph, o);
   EXPECT_TRUE(r.converged) << b.name << ": " << r.stop_reason;
   EXPECT_NEAR(r.final_chi2, b.g2o_chi2, tol * b.g2o_chi2) << b.name;
   if (b.ceres_cost > 0) {
@@ -102,10 +102,14 @@ TEST(G2oBenchmarks, ParkingGarageConvergesToTheRecordedAndPublishedChi2) {
 TEST(G2oBenchmarks, BigGraphsConvergeToTheRecordedChi2) {
   OBJSCAN_REQUIRE_SHARED(dir, "g2o-posegraphs");
   if (std::getenv("OBJSCAN_POSEGRAPH_BIG") == nullptr) GTEST_SKIP() << "set OBJSCAN_POSEGRAPH_BIG=1 (slow)";
-  // sphere_bignoise_vertex3 is left out: 100 iterations end at chi2 1.77e6, not converged (see the bench).
   // cubicle: read_g2o projects its indefinite information matrices onto the PSD cone.
   for (const Benchmark& b : {Benchmark{"torus3D", 24010.28, 0.0}, Benchmark{"cubicle", 2398.986, 0.0}})
     check_benchmark(dir, b, 1e-4);
+  // sphere_bignoise_vertex3 needs 187 iterations (the default cap is 100) and
+  // ends in a higher minimum than Ceres' 1.478e6 from the same start.
+  LmOptions long_run;
+  long_run.max_iterations = 300;
+  check_benchmark(dir, {"sphere_bignoise_vertex3", 1.76225e6, 0.0}, 1e-4, long_run);
 }
 
 }  // namespace

@@ -63,39 +63,9 @@ nlohmann::json fragment_options_json(const HifiOptions& o) {
   return j;
 }
 
-nlohmann::json scene_options_json(const scene::SceneRegistrationOptions& s) {
-  const posegraph::LmOptions& lm = s.lm;
-  return {{"voxel_size", s.voxel_size},
-          {"global_method", scene::to_string(s.global_method)},
-          {"normal_radius_factor", s.normal_radius_factor},
-          {"normal_max_nn", s.normal_max_nn},
-          {"fpfh_radius_factor", s.fpfh_radius_factor},
-          {"fpfh_max_nn", s.fpfh_max_nn},
-          {"distance_factor", s.distance_factor},
-          {"icp_method", static_cast<int>(s.icp_method)},
-          {"adjacent_icp_iterations", s.adjacent_icp_iterations},
-          {"ransac_n", s.ransac_n},
-          {"ransac_mutual_filter", s.ransac_mutual_filter},
-          {"ransac_edge_length_similarity", s.ransac_edge_length_similarity},
-          {"ransac_max_iterations", s.ransac_max_iterations},
-          {"ransac_confidence", s.ransac_confidence},
-          {"min_information_ratio", s.min_information_ratio},
-          {"min_loop_fitness", s.min_loop_fitness},
-          {"max_pair_gap", s.max_pair_gap},
-          {"preference_loop_closure", s.preference_loop_closure},
-          {"edge_prune_threshold", s.edge_prune_threshold},
-          {"lm",
-           {{"max_iterations", lm.max_iterations}, {"min_relative_decrease", lm.min_relative_decrease},
-            {"min_step", lm.min_step}, {"initial_lambda", lm.initial_lambda}, {"max_lambda", lm.max_lambda},
-            {"fixed_node", lm.fixed_node}}},
-          {"refine_voxel_factors", s.refine_voxel_factors},
-          {"refine_iterations", s.refine_iterations},
-          {"seed", s.seed}};
-}
-
 nlohmann::json options_json(const HifiOptions& o) {
   nlohmann::json j = fragment_options_json(o);
-  j["scene"] = scene_options_json(o.scene);
+  j["scene"] = scene::to_json(o.scene);
   j["resume"] = o.resume;
   j["write_mesh"] = o.write_mesh;
   return j;

@@ -50,9 +50,7 @@ struct HifiOptions {
 
 // Every option that changes stage 1's result (tracker, fragments, threads, max_frames).
 nlohmann::json fragment_options_json(const HifiOptions& options);
-// The scene stages' options (stages 2-4).
-nlohmann::json scene_options_json(const scene::SceneRegistrationOptions& options);
-// All of them, for report.json.
+// All of them (the scene stages' as scene::to_json), for report.json.
 nlohmann::json options_json(const HifiOptions& options);
 
 }  // namespace objscan::hifi

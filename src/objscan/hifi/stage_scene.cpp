@@ -84,7 +84,7 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
   const std::vector<Pose> initial = chained_poses(r.fragments);
   r.world_from_fragment = initial;
   // Stage 2-3's digest leaves out the options only stage 4 reads.
-  json reg_options = scene_options_json(o.scene);
+  json reg_options = scene::to_json(o.scene);
   const json ref_options = {{"refine_voxel_factors", reg_options["refine_voxel_factors"]},
                             {"refine_iterations", reg_options["refine_iterations"]}};
   reg_options.erase("refine_voxel_factors");

@@ -35,6 +35,7 @@ struct ReconstructArgs {
   double trunc_m = tracking::default_model_options().sdf_trunc_m;
   double depth_max_m = 3.0;
   double lambda_rgbd = odometry::OdometryOptions{}.lambda_rgbd;
+  double model_scale = tracking::TrackerOptions{}.model_scale;
   std::size_t max_frames = 0;
   int threads = 0;
   bool json = false;
@@ -68,6 +69,7 @@ pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_r
   t.preprocess.color_registration = tracking::parse_color_registration(color_camera(a, color_registered));
   t.tsdf.voxel_size_m = a.voxel_m;
   t.tsdf.sdf_trunc_m = a.trunc_m;
+  t.model_scale = a.model_scale;
   t.tsdf.depth_max_m = t.preprocess.depth_max_m = t.odometry.depth_max_m = a.depth_max_m;
   o.max_frames = a.max_frames;
   o.threads = a.threads;
@@ -153,6 +155,8 @@ void add_reconstruct(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--voxel", a->voxel_m, "voxel size, metres")->capture_default_str();
   sub.add_option("--trunc", a->trunc_m, "TSDF truncation distance, metres")->capture_default_str();
+  sub.add_option("--model-scale", a->model_scale, "raycast model resolution / frame resolution (ICP's model)")
+      ->capture_default_str();
   sub.add_option("--depth-max", a->depth_max_m, "ignore depth beyond this, metres")->capture_default_str();
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();

@@ -14,7 +14,7 @@ namespace {
 void print_summary(const hifi::HifiResult& r, const std::string& outdir) {
   const hifi::StageSeconds& s = r.seconds;
   fmt::print("{}: {} frames tracked in {} fragments ({} reused), {} borders without odometry, {} frames placed\n",
-             r.status, r.frames_tracked, r.fragments.size(), r.reused.fragments.size(), r.lost_borders,
+             hifi::to_string(r.status), r.frames_tracked, r.fragments.size(), r.reused.fragments.size(), r.lost_borders,
              r.trajectory.size());
   fmt::print("loop closures in fragments: {} found, {} pruned\n", r.loop_closures_found, r.loop_closures_pruned);
   fmt::print("seconds: fragments {:.1f}, registration {:.1f}{}, refinement {:.1f}{}, integration {:.1f}{}; total {:.1f}\n",
@@ -22,8 +22,8 @@ void print_summary(const hifi::HifiResult& r, const std::string& outdir) {
              r.reused.refinement ? " (reused)" : "", s.integration, r.reused.integration ? " (reused)" : "", s.total);
   if (r.mesh_triangles > 0)
     fmt::print("mesh: {}/{} ({} vertices, {} triangles{})\n", outdir,
-               r.status == "lost" ? "mesh.partial.ply" : "mesh.ply", r.mesh_vertices, r.mesh_triangles,
-               r.status == "lost" ? ", the placed fragments only" : "");
+               hifi::mesh_file_name(r.status), r.mesh_vertices, r.mesh_triangles,
+               r.status == hifi::HifiStatus::kLost ? ", the placed fragments only" : "");
   fmt::print("trajectory: {0}/trajectory.txt, {0}/trajectory.log; report: {0}/report.json\n", outdir);
 }
 
@@ -60,14 +60,16 @@ std::optional<std::string> run_hifi(io::FrameSource& source, const std::string& 
     fmt::print("{}\n", r.report.dump(2));
   else
     print_summary(r, output);
-  if (r.status == "partial")
+  if (r.status == hifi::HifiStatus::kPartial)
     fmt::print(stderr,
                "objscan: warning: {}: tracking was lost ({} of {} frames tracked, {} fragment borders without "
                "odometry); registration placed every fragment, see {}/report.json\n",
                source.path().string(), r.frames_tracked, r.frames_read, r.lost_borders, output);
-  if (r.status != "lost") return std::nullopt;
-  const std::string mesh =
-      options.write_mesh ? fmt::format("the mesh is partial ({}/mesh.partial.ply, no mesh.ply), ", output) : "";
+  if (r.status != hifi::HifiStatus::kLost) return std::nullopt;
+  const std::string mesh = options.write_mesh ? fmt::format("the mesh is partial ({}/{}, no {}), ", output,
+                                                             hifi::mesh_file_name(r.status),
+                                                             hifi::mesh_file_name(hifi::HifiStatus::kSuccess))
+                                               : "";
   return fmt::format("{}: tracking lost and {} could not be placed: {}the trajectory leaves their frames out, see "
                      "{}/report.json",
                      source.path().string(), unplaced_list(r), mesh, output);

@@ -75,7 +75,7 @@ void check_a_lost_border_is_placed_by_registration(const LostRun& run) {
   EXPECT_EQ(before.loss->reason, tracking::LossReason::kNoDepth);
   EXPECT_EQ(r.fragments[1].frames.front().index, static_cast<std::int64_t>(kBlankEnd));
   EXPECT_EQ(r.lost_borders, 1u);
-  EXPECT_EQ(r.status, "partial");
+  EXPECT_EQ(r.status, HifiStatus::kPartial);
   EXPECT_EQ(r.placed, std::vector<bool>(r.fragments.size(), true));
   // The premise: the camera jumped during the gap (the chained guess is that far off).
   const Trajectory& gt = run.synth.ground_truth();
@@ -125,7 +125,7 @@ void check_unplaced_fragments_are_left_out_and_reported(const LostRun& run) {
   const HifiResult r = reconstruct(src, o, dir);
   EXPECT_EQ(r.reused.fragments.size(), r.fragments.size());
   EXPECT_FALSE(r.reused.registration || r.reused.integration);
-  EXPECT_EQ(r.status, "lost");
+  EXPECT_EQ(r.status, HifiStatus::kLost);
   ASSERT_GE(r.fragments.size(), 2u);
   std::vector<bool> expected(r.fragments.size(), false);
   expected[0] = true;

@@ -42,4 +42,15 @@ HifiResult reconstruct(io::FrameSource& source, const HifiOptions& options, cons
   return r;
 }
 
+const char* to_string(HifiStatus status) {
+  switch (status) {
+    case HifiStatus::kSuccess: return "success";
+    case HifiStatus::kPartial: return "partial";
+    case HifiStatus::kLost: return "lost";
+  }
+  return "?";
+}
+
+const char* mesh_file_name(HifiStatus status) { return status == HifiStatus::kLost ? "mesh.partial.ply" : "mesh.ply"; }
+
 }  // namespace objscan::hifi

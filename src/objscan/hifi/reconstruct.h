@@ -71,11 +71,21 @@ struct Reused {
   bool integration = false;
 };
 
+enum class HifiStatus {
+  kSuccess,  // no tracking loss, every fragment placed
+  kPartial,  // a tracking loss, but every fragment placed: the mesh is whole
+  kLost,     // some fragment unplaced: mesh.partial.ply holds the placed part
+};
+const char* to_string(HifiStatus status);  // "success", "partial", "lost" (report.json)
+// The mesh's file name in outdir for a run of that status: mesh.ply, or
+// mesh.partial.ply when it is lost.
+const char* mesh_file_name(HifiStatus status);
+
 struct HifiResult {
   std::vector<Fragment> fragments;
   std::vector<Pose> world_from_fragment;   // final (refined); meaningless where !placed
   std::vector<bool> placed;                // per fragment: connected to fragment 0 by kept edges (pose known)
-  std::string status;                      // "success", "partial" or "lost" (reconstruct.h's top)
+  HifiStatus status = HifiStatus::kSuccess;  // see the top of this file
   nlohmann::json registration, refinement; // the scene stages' reports (SceneRegistrationResult::to_json)
   std::size_t loop_closures_found = 0, loop_closures_pruned = 0;  // inside fragments, all together
   std::size_t lost_borders = 0;            // fragment borders without odometry

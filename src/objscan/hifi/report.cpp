@@ -67,7 +67,7 @@ json make_report(const io::FrameSource& source, const HifiOptions& o, const Hifi
   const StageSeconds& s = r.seconds;
   const char* mesh = mesh_file_name(o, r);
   return {
-      {"status", r.status},
+      {"status", to_string(r.status)},
       {"pipeline", "hifi"},
       {"frames",
        {{"read", r.frames_read}, {"unreadable", r.frames_unreadable}, {"tracked", r.frames_tracked},
@@ -86,7 +86,7 @@ json make_report(const io::FrameSource& source, const HifiOptions& o, const Hifi
        {{"fragments", r.reused.fragments}, {"registration", r.reused.registration},
         {"refinement", r.reused.refinement}, {"integration", r.reused.integration}}},
       {"mesh",
-       {{"path", mesh ? json(mesh) : json(nullptr)}, {"partial", r.status == "lost"},
+       {{"path", mesh ? json(mesh) : json(nullptr)}, {"partial", r.status == HifiStatus::kLost},
         {"vertices", r.mesh_vertices}, {"triangles", r.mesh_triangles}}},
       {"options", options_json(o)},
       {"version", o.version},

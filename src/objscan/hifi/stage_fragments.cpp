@@ -93,12 +93,12 @@ std::size_t tracked_frames(const std::vector<Fragment>& fragments) {
   return n;
 }
 
-const char* hifi_status(const HifiResult& r) {
+HifiStatus hifi_status(const HifiResult& r) {
   for (bool p : r.placed)
-    if (!p) return "lost";
+    if (!p) return HifiStatus::kLost;
   for (const Fragment& f : r.fragments)
-    if (f.lost) return "partial";
-  return "success";
+    if (f.lost) return HifiStatus::kPartial;
+  return HifiStatus::kSuccess;
 }
 
 }  // namespace objscan::hifi::detail

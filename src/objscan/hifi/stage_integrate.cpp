@@ -66,7 +66,7 @@ tsdf::TsdfVolume integrate(io::FrameSource& source, const HifiOptions& o, const 
 
 const char* mesh_file_name(const HifiOptions& o, const HifiResult& r) {
   if (!o.write_mesh) return nullptr;
-  return r.status == "lost" ? "mesh.partial.ply" : "mesh.ply";
+  return mesh_file_name(r.status);
 }
 
 void run_integration(io::FrameSource& source, const HifiOptions& o, const fs::path& outdir,
@@ -80,7 +80,8 @@ void run_integration(io::FrameSource& source, const HifiOptions& o, const fs::pa
   // Not whole: no mesh.ply (as the fast pipeline), the placed part in
   // mesh.partial.ply; an earlier run's mesh of the other kind is removed.
   std::error_code ec;
-  fs::remove(outdir / (r.status == "lost" ? "mesh.ply" : "mesh.partial.ply"), ec);
+  const HifiStatus other = r.status == HifiStatus::kLost ? HifiStatus::kSuccess : HifiStatus::kLost;
+  fs::remove(outdir / mesh_file_name(other), ec);
   const json placed = r.placed;
   const std::string d = digest(scene_digest + tsdf_json(o.tracker.tsdf).dump() + (mesh_name ? mesh_name : "none") +
                                placed.dump());

@@ -41,14 +41,13 @@ std::vector<PosedFrame> posed_frames(const std::vector<Fragment>& fragments,
 // Frames tracked in all fragments, each once (placed or not).
 std::size_t tracked_frames(const std::vector<Fragment>& fragments);
 
-// "success" (no tracking loss, all placed), "partial" (a loss, all placed)
-// or "lost" (some fragment not placed), from r.fragments and r.placed.
-const char* hifi_status(const HifiResult& r);
+// The status from r.fragments (losses) and r.placed.
+HifiStatus hifi_status(const HifiResult& r);
 
 // Stage 5: integrates the placed fragments' frames, writes mesh.ply (status
 // "lost": mesh.partial.ply, and a stale mesh.ply is removed) and the
 // trajectories; fills r.trajectory, mesh counts. Needs r.status.
-// The mesh's file name in outdir (nullptr without write_mesh).
+// mesh_file_name(r.status), or nullptr without write_mesh.
 const char* mesh_file_name(const HifiOptions& o, const HifiResult& r);
 void run_integration(io::FrameSource& source, const HifiOptions& o, const std::filesystem::path& outdir,
                      const std::string& scene_digest, const StageCallback& cb, HifiResult& r);

@@ -55,7 +55,13 @@ struct TrackerOptions {
   PreprocessOptions preprocess;        // depth gating and filtering
   tsdf::TsdfOptions tsdf = default_model_options();  // the model (its depth range should match preprocess's)
   ValidationOptions validation;        // when an estimate holds
-  double model_scale = 0.5;            // raycast resolution / frame resolution (0.5: 320x240 for 640x480)
+  // Raycast resolution / frame resolution: 0.25 is 160x120 for 640x480.
+  // ICP's points come from the 320x240 level (OdometryOptions::
+  // icp_finest_level); a coarser model only spaces the surface samples they
+  // are associated with. 7-Scenes redkitchen ATE 3.505 / 3.519 cm, synth
+  // orbit 1.31 / 1.31 mm (noise off), 1.22 / 1.18 mm (Carmine) at 0.5 /
+  // 0.25; the raycast costs 31 / 13 ms per frame.
+  double model_scale = 0.25;
   int recovery_frames = 10;            // frames to try against the last good pose before the scan is lost
   double min_valid_depth = 0.05;       // a frame with less valid depth (fraction of pixels) is not tracked
   bool constant_velocity = true;       // initialise with the last motion (else identity)

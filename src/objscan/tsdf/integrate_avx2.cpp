@@ -6,6 +6,8 @@
 // cpu_has_avx2(), so no AVX2 code can leak into a generic build's paths.
 #include <immintrin.h>
 
+#include <cstddef>
+
 #include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/voxel_math.h"
 
@@ -116,13 +118,24 @@ inline bool project(const IntegrateParams& p, const Row& row, RowState& s) {
   return true;
 }
 
-// The planes of the row's pixels: e at float 2 pixel, the packed normal at 2 pixel + 1.
+// The planes of the row's pixels: each PixelPlane (e, packed normal) is one
+// 64-bit element, so two 4-lane gathers fetch both fields of 8 pixels (half
+// the gathered elements of two 8-lane gathers), then split into e and normal.
 inline void gather_planes(const IntegrateParams& p, RowState& s) {
-  const float* planes = reinterpret_cast<const float*>(p.planes);
-  const __m256i slot = _mm256_slli_epi32(s.pixel, 1);
-  s.e_raw = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), planes, slot, s.mask, 4);
-  s.normal = _mm256_castps_si256(_mm256_mask_i32gather_ps(_mm256_setzero_ps(), planes,
-                                                          _mm256_add_epi32(slot, _mm256_set1_epi32(1)), s.mask, 4));
+  static_assert(sizeof(PixelPlane) == 8 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
+  const auto* planes = reinterpret_cast<const long long*>(p.planes);
+  const __m256i mask = _mm256_castps_si256(s.mask);
+  const __m256i lo = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), planes, _mm256_castsi256_si128(s.pixel),
+                                                 _mm256_cvtepi32_epi64(_mm256_castsi256_si128(mask)), 8);
+  const __m256i hi = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), planes, _mm256_extracti128_si256(s.pixel, 1),
+                                                 _mm256_cvtepi32_epi64(_mm256_extracti128_si256(mask, 1)), 8);
+  // Per 128-bit half, lo holds pixels (0, 1) | (2, 3) and hi (4, 5) | (6, 7);
+  // the even 32-bit words are e, the odd ones the normals: 0 1 4 5 | 2 3 6 7.
+  const __m256 e = _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(2, 0, 2, 0));
+  const __m256 n = _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(3, 1, 3, 1));
+  constexpr int kInOrder = _MM_SHUFFLE(3, 1, 2, 0);  // 64-bit pairs (0 1)(4 5)(2 3)(6 7) -> 0 1 2 3 4 5 6 7
+  s.e_raw = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), kInOrder));
+  s.normal = _mm256_castpd_si256(_mm256_permute4x64_pd(_mm256_castps_pd(n), kInOrder));
   s.mask = _mm256_and_ps(s.mask, _mm256_cmp_ps(s.e_raw, s.e_raw, _CMP_ORD_Q));  // NaN: no depth
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "objscan/core/progress.h"
+#include "objscan/pipeline/reconstruct.h"
 
 namespace objscan::cli {
 
@@ -68,7 +69,7 @@ std::optional<std::string> run_hifi(io::FrameSource& source, const std::string& 
   if (r.status != hifi::HifiStatus::kLost) return std::nullopt;
   const std::string mesh = options.write_mesh ? fmt::format("the mesh is partial ({}/{}, no {}), ", output,
                                                              hifi::mesh_file_name(r.status),
-                                                             hifi::mesh_file_name(hifi::HifiStatus::kSuccess))
+                                                             pipeline::mesh_file_name(true))
                                                : "";
   return fmt::format("{}: tracking lost and {} could not be placed: {}the trajectory leaves their frames out, see "
                      "{}/report.json",

@@ -51,6 +51,6 @@ const char* to_string(HifiStatus status) {
   return "?";
 }
 
-const char* mesh_file_name(HifiStatus status) { return status == HifiStatus::kLost ? "mesh.partial.ply" : "mesh.ply"; }
+const char* mesh_file_name(HifiStatus status) { return pipeline::mesh_file_name(status != HifiStatus::kLost); }
 
 }  // namespace objscan::hifi

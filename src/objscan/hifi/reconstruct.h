@@ -77,8 +77,8 @@ enum class HifiStatus {
   kLost,     // some fragment unplaced: mesh.partial.ply holds the placed part
 };
 const char* to_string(HifiStatus status);  // "success", "partial", "lost" (report.json)
-// The mesh's file name in outdir for a run of that status: mesh.ply, or
-// mesh.partial.ply when it is lost.
+// The mesh's file name in outdir for a run of that status:
+// pipeline::mesh_file_name, whole unless lost (a partial run's mesh is whole).
 const char* mesh_file_name(HifiStatus status);
 
 struct HifiResult {

@@ -8,6 +8,7 @@
 #include "objscan/hifi/stages.h"
 #include "objscan/io/ply.h"
 #include "objscan/io/trajectory_io.h"
+#include "objscan/pipeline/reconstruct.h"
 #include "objscan/tsdf/volume.h"
 
 namespace objscan::hifi::detail {
@@ -80,8 +81,7 @@ void run_integration(io::FrameSource& source, const HifiOptions& o, const fs::pa
   // Not whole: no mesh.ply (as the fast pipeline), the placed part in
   // mesh.partial.ply; an earlier run's mesh of the other kind is removed.
   std::error_code ec;
-  const HifiStatus other = r.status == HifiStatus::kLost ? HifiStatus::kSuccess : HifiStatus::kLost;
-  fs::remove(outdir / mesh_file_name(other), ec);
+  fs::remove(outdir / pipeline::mesh_file_name(r.status == HifiStatus::kLost), ec);
   const json placed = r.placed;
   const std::string d = digest(scene_digest + tsdf_json(o.tracker.tsdf).dump() + (mesh_name ? mesh_name : "none") +
                                placed.dump());

@@ -87,6 +87,8 @@ void ReconstructOptions::check() const {
   require(threads >= 0, "reconstruct threads must be >= 0, got {}", threads);
 }
 
+const char* mesh_file_name(bool whole) { return whole ? "mesh.ply" : "mesh.partial.ply"; }
+
 void create_output_folder(const fs::path& outdir) {
   std::error_code ec;
   fs::create_directories(outdir, ec);
@@ -121,8 +123,8 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   r.blocks = tracker.volume().num_blocks();
   io::write_tum_trajectory(outdir / "trajectory.txt", r.trajectory);
   io::write_log_trajectory(outdir / "trajectory.log", r.trajectory);
-  const fs::path mesh_path = outdir / (r.success ? "mesh.ply" : "mesh.partial.ply");
-  remove_stale(outdir / (r.success ? "mesh.partial.ply" : "mesh.ply"));
+  const fs::path mesh_path = outdir / mesh_file_name(r.success);
+  remove_stale(outdir / mesh_file_name(!r.success));
   if (options.write_mesh && r.frames_tracked > 0) {
     const auto t0 = Clock::now();
     const TriangleMesh mesh = tracker.volume().extract_mesh();

@@ -80,6 +80,10 @@ using FrameCallback = std::function<void(const tracking::FrameReport&, std::size
 // Creates outdir (and its parents) if missing; throws IoError naming it if it
 // cannot. Shared by the fast and the hifi pipeline.
 void create_output_folder(const std::filesystem::path& outdir);
+// The mesh's file name in an output folder: mesh.ply for a whole
+// reconstruction, mesh.partial.ply for a lost one (never both: a run removes
+// the other). Shared by the fast and the hifi pipeline.
+const char* mesh_file_name(bool whole);
 
 // Reconstructs `source` into outdir (created if missing). Throws for bad
 // options and unreadable input; tracking loss is a result, not an error.

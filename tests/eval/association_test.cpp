@@ -37,7 +37,7 @@ TEST(Association, DifferenceMustBeStrictlyBelowTheMaximum) {
 }
 
 TEST(Association, OffsetShiftsTheEstimate) {
-  const auto none = associate(stamps({10.0, 11.0}), stamps({0.0, 1.0}));
+  const auto none = associate(stamps({10.0, 11.0}), stamps({0.0, 1.0}), {Association::kTimestamp, 0.02, 0.0});
   EXPECT_TRUE(none.empty());
   const auto shifted = associate(stamps({10.0, 11.0}), stamps({0.0, 1.0}), {Association::kTimestamp, 0.02, 10.0});
   EXPECT_EQ(shifted.size(), 2u);
@@ -56,6 +56,22 @@ TEST(Association, ByIndexAndAuto) {
   EXPECT_EQ(pairs[1].gt, 3u);
   EXPECT_EQ(pairs[1].est, 0u);
   EXPECT_EQ(resolve_association(stamps({1, 2}), stamps({1, 2}), Association::kAuto), Association::kTimestamp);
+}
+
+// A .log estimate (its stamps are frame indices) against a scan's ground
+// truth stamped in seconds: the TUM rule would pair only the frames whose
+// time is near a whole second (0, 30, 60, ... at 30 Hz); auto pairs by index.
+TEST(Association, AutoPairsByIndexWhenOneSideIsStampedWithIndices) {
+  Trajectory gt, est;
+  for (int i = 0; i < 90; ++i) {
+    gt.push_back({i / 30.0, i, Pose::Identity()});
+    est.push_back({static_cast<double>(i), i, Pose::Identity()});
+  }
+  EXPECT_EQ(resolve_association(gt, est, Association::kAuto), Association::kIndex);
+  EXPECT_EQ(resolve_association(est, gt, Association::kAuto), Association::kIndex);
+  EXPECT_EQ(associate(gt, est).size(), 90u);
+  EXPECT_EQ(associate(gt, est, {Association::kTimestamp, 0.02, 0.0}).size(), 3u);
+  EXPECT_EQ(resolve_association(gt, gt, Association::kAuto), Association::kTimestamp);
 }
 
 TEST(Association, BadOptionsThrow) {

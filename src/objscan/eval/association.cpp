@@ -20,6 +20,16 @@ bool has_distinct_stamps(const Trajectory& t) {
   return false;
 }
 
+// True if every stamp is its pose's frame index: what formats without time
+// (.log, pose folders) store as the stamp.
+bool stamps_are_indices(const Trajectory& t) {
+  return std::all_of(t.begin(), t.end(),
+                     [](const StampedPose& p) { return p.timestamp_s == static_cast<double>(p.index); });
+}
+
+// True if the stamps are times that the TUM rule can pair.
+bool has_time(const Trajectory& t) { return has_distinct_stamps(t) && !stamps_are_indices(t); }
+
 // Positions of t sorted by timestamp, one per distinct stamp: the last pose
 // with that stamp, as a Python dict keyed by stamp keeps (associate.py's
 // read_file_list).
@@ -92,7 +102,7 @@ void AssociationOptions::check() const {
 
 Association resolve_association(const Trajectory& gt, const Trajectory& est, Association method) {
   if (method != Association::kAuto) return method;
-  return has_distinct_stamps(gt) && has_distinct_stamps(est) ? Association::kTimestamp : Association::kIndex;
+  return has_time(gt) && has_time(est) ? Association::kTimestamp : Association::kIndex;
 }
 
 std::vector<PosePair> associate(const Trajectory& gt, const Trajectory& est, const AssociationOptions& o) {

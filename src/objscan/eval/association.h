@@ -20,7 +20,7 @@
 namespace objscan::eval {
 
 enum class Association {
-  kAuto,       // timestamps, unless a trajectory's stamps are all equal (no time): indices
+  kAuto,       // timestamps, unless a trajectory has no time (stamps all equal, or its frame indices, as .log): indices
   kTimestamp,  // TUM's nearest-stamp rule
   kIndex,      // equal frame index
 };

@@ -168,7 +168,10 @@ BENCHMARK(BM_Raycast)
     ->Args({320, 240, 0, 1})
     ->Args({320, 240, 0, 0})
     ->Args({640, 480, 1, 1})
-    ->Args({320, 240, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({320, 240, 1, 0})
+    ->Args({160, 120, 0, 0})
+    ->Args({80, 60, 0, 0})
+    ->Args({160, 120, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_MarchingCubes(benchmark::State& state) {
   const TsdfVolume& v = fused(frames().frames.size(), state.range(0));

@@ -55,13 +55,15 @@ struct TrackerOptions {
   PreprocessOptions preprocess;        // depth gating and filtering
   tsdf::TsdfOptions tsdf = default_model_options();  // the model (its depth range should match preprocess's)
   ValidationOptions validation;        // when an estimate holds
-  // Raycast resolution / frame resolution: 0.25 is 160x120 for 640x480.
+  // Raycast resolution / frame resolution: 0.125 is 80x60 for 640x480.
   // ICP's points come from the 320x240 level (OdometryOptions::
-  // icp_finest_level); a coarser model only spaces the surface samples they
-  // are associated with. 7-Scenes redkitchen ATE 3.505 / 3.519 cm, synth
-  // orbit 1.31 / 1.31 mm (noise off), 1.22 / 1.18 mm (Carmine) at 0.5 /
-  // 0.25; the raycast costs 31 / 13 ms per frame.
-  double model_scale = 0.25;
+  // icp_finest_level) and are matched to the model's planes; a coarser model
+  // only spaces those planes' samples. ATE at 0.25 / 0.125: 7-Scenes
+  // redkitchen 3.519 / 3.536 cm, ICL-NUIM 1.238 / 1.241 cm (vs Open3D's
+  // trajectory), synth tabletop orbits 1.31 / 1.29 (noise off), 1.18 / 0.88 (Carmine),
+  // 1.84 / 1.44, 0.82 / 0.62 mm, floor 0.75 / 0.76, textureless 2.60 / 2.36,
+  // wall 0.53 / 0.91 mm; the raycast costs 12.5 / 6.5 ms per frame.
+  double model_scale = 0.125;
   int recovery_frames = 10;            // frames to try against the last good pose before the scan is lost
   double min_valid_depth = 0.05;       // a frame with less valid depth (fraction of pixels) is not tracked
   bool constant_velocity = true;       // initialise with the last motion (else identity)

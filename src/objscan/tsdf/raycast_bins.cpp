@@ -24,13 +24,26 @@ struct Projector {
   float fx, fy, cx, cy, width, height;
   float block_m, margin_m, depth_min_m, depth_max_m;
   int tiles_x, tiles_y;
+  Eigen::Vector3f sides[4];  // unit inward normals of the view frustum's side planes (through the camera centre)
 };
+
+// True if the sphere (camera frame) lies wholly outside the depth range or
+// one side of the frustum: a test of 4 dot products that rejects most blocks
+// before project_block's 8 corners.
+bool sphere_out_of_view(const Projector& p, const Eigen::Vector3f& c, float radius) {
+  if (c.z() + radius < p.depth_min_m || c.z() - radius > p.depth_max_m) return true;
+  for (const Eigen::Vector3f& n : p.sides)
+    if (n.dot(c) < -radius) return true;
+  return false;
+}
 
 // The tiles the block's box covers and its depth range; false if it is out of view.
 bool project_block(const Projector& p, const Eigen::Vector3i& coords, BlockFootprint& out) {
   const Eigen::Vector3f lo_w = coords.cast<float>() * p.block_m - Eigen::Vector3f::Constant(p.margin_m);
   const float side = p.block_m + 2.0f * p.margin_m;
   const Eigen::Vector3f c0 = p.r * lo_w + p.t;
+  // The box's bounding sphere: its centre, and half its diagonal (sqrt(3) / 2, rounded up).
+  if (sphere_out_of_view(p, c0 + p.r * Eigen::Vector3f::Constant(0.5f * side), 0.8661f * side)) return false;
   float zmin = 1e30f, zmax = -1e30f, u0 = 1e30f, u1 = -1e30f, v0 = 1e30f, v1 = -1e30f;
   for (int k = 0; k < 8; ++k) {
     const Eigen::Vector3f c = c0 + p.r * (Eigen::Vector3f(k & 1, (k >> 1) & 1, (k >> 2) & 1) * side);
@@ -82,6 +95,11 @@ Projector make_projector(const PinholeCamera& cam, const Pose& camera_from_world
   p.depth_max_m = depth_max_m;
   p.tiles_x = (cam.width + kTilePx - 1) / kTilePx;
   p.tiles_y = (cam.height + kTilePx - 1) / kTilePx;
+  // Pixels span u in [-0.5, width - 0.5]: u >= -0.5 is fx x + (cx + 0.5) z >= 0, and so on.
+  p.sides[0] = Eigen::Vector3f(p.fx, 0.0f, p.cx + 0.5f).normalized();
+  p.sides[1] = Eigen::Vector3f(-p.fx, 0.0f, p.width - 0.5f - p.cx).normalized();
+  p.sides[2] = Eigen::Vector3f(0.0f, p.fy, p.cy + 0.5f).normalized();
+  p.sides[3] = Eigen::Vector3f(0.0f, -p.fy, p.height - 0.5f - p.cy).normalized();
   return p;
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 
 #include "objscan/tsdf/raycast_bins.h"
 
@@ -103,6 +104,16 @@ Projector make_projector(const PinholeCamera& cam, const Pose& camera_from_world
   return p;
 }
 
+// The order of a tile's blocks as one integer: zmin, then the block index
+// (zmin >= 0, whose float bits order as unsigned integers; + 0.0f turns a
+// -0 into +0), so the sort compares keys instead of loading footprints.
+std::uint64_t depth_order_key(float zmin, std::int32_t block) {
+  std::uint32_t bits;
+  const float z = zmin + 0.0f;
+  std::memcpy(&bits, &z, sizeof bits);
+  return std::uint64_t{bits} << 32 | static_cast<std::uint32_t>(block);
+}
+
 template <typename Fn>
 void for_tiles(const BlockFootprint& f, int tiles_x, Fn&& fn) {
   for (int ty = f.ty0; ty <= f.ty1; ++ty)
@@ -130,24 +141,25 @@ void bin_blocks(const BlockPool& pool, const PinholeCamera& cam, const Pose& cam
   for (std::size_t t = 0; t < tiles; ++t) bins.offsets[t + 1] += bins.offsets[t];
   bins.cursor.assign(bins.offsets.begin(), bins.offsets.end() - 1);
   bins.blocks.resize(bins.offsets[tiles]);
+  bins.sort_keys.resize(bins.offsets[tiles]);
   parallel_for(0, n, [&](std::ptrdiff_t b) {
     const BlockFootprint& f = bins.footprints[static_cast<std::size_t>(b)];
     if (!f.visible) return;
+    const std::uint64_t key = depth_order_key(f.zmin, static_cast<std::int32_t>(b));
     for_tiles(f, p.tiles_x, [&](std::size_t t) {
       const std::uint32_t slot = std::atomic_ref<std::uint32_t>(bins.cursor[t]).fetch_add(1, std::memory_order_relaxed);
-      bins.blocks[slot] = static_cast<std::int32_t>(b);
+      bins.sort_keys[slot] = key;
     });
   }, 512);
   // Nearest first (ties by index: the order, and so the result, is deterministic).
   bins.tile_far.resize(tiles);
   bins.interval_offsets.assign(tiles + 1, 0u);
   parallel_for(0, static_cast<std::ptrdiff_t>(tiles), [&](std::ptrdiff_t t) {
-    const auto first = bins.blocks.begin() + bins.offsets[t], last = bins.blocks.begin() + bins.offsets[t + 1];
+    const std::uint32_t i0 = bins.offsets[t], i1 = bins.offsets[t + 1];
+    std::sort(bins.sort_keys.begin() + i0, bins.sort_keys.begin() + i1);
+    for (std::uint32_t i = i0; i < i1; ++i) bins.blocks[i] = static_cast<std::int32_t>(bins.sort_keys[i] & 0xffffffffu);
+    const auto first = bins.blocks.begin() + i0, last = bins.blocks.begin() + i1;
     const auto& fp = bins.footprints;
-    std::sort(first, last, [&](std::int32_t a, std::int32_t b) {
-      const float za = fp[static_cast<std::size_t>(a)].zmin, zb = fp[static_cast<std::size_t>(b)].zmin;
-      return za < zb || (za == zb && a < b);
-    });
     float far = 0.0f;
     std::uint32_t runs = 0;  // count the disjoint intervals of the sorted ranges
     for (auto it = first; it != last; ++it) {

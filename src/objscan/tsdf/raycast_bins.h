@@ -29,6 +29,7 @@ struct TileBins {
   std::vector<std::uint32_t> offsets;      // tile t lists blocks[offsets[t], offsets[t + 1])
   std::vector<std::uint32_t> cursor;       // fill positions (scratch)
   std::vector<std::int32_t> blocks;        // block indices, per tile nearest first (by zmin)
+  std::vector<std::uint64_t> sort_keys;    // (zmin bits, block index) per entry of blocks (scratch)
   std::vector<float> tile_far;             // per tile, the largest zmax of its blocks
   // Per tile, the union of its blocks' depth ranges as disjoint intervals
   // [z0, z1], nearest first: tile t has intervals [interval_offsets[t],

@@ -8,6 +8,8 @@
 //   BM_IntegrateStream/<voxel_um> frames 0, 1, 2, ... in order into a growing volume
 //   BM_Raycast/<w>/<h>/<1 thread>/<colour> the model of frames 0-99 from their poses
 //                                (colour 0: depth, vertex, normal only, as a tracker asks)
+//   BM_RaycastNear/<w>/<h>       the same, each ray searching near the depth of the frame
+//                                at that pose (raycast_near, as the tracker asks)
 //   BM_MarchingCubes/<voxel_um>  the mesh of all frames (500 for 7-Scenes)
 #include <benchmark/benchmark.h>
 
@@ -172,6 +174,27 @@ BENCHMARK(BM_Raycast)
     ->Args({160, 120, 0, 0})
     ->Args({80, 60, 0, 0})
     ->Args({160, 120, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RaycastNear(benchmark::State& state) {
+  const Frames& f = frames();
+  const TsdfVolume& v = fused(100, 0);
+  const PinholeCamera cam = f.camera.scaled(static_cast<double>(state.range(0)) / f.camera.width);
+  RaycastMaps maps;
+  RaycastOptions options;
+  options.compute_colors = false;
+  std::size_t k = 0;
+  double hits = 0;
+  for (auto _ : state) {
+    const RgbdFrame& frame = f.frames[(k++ * 10) % std::min<std::size_t>(100, f.frames.size())];
+    v.raycast_near(cam, *frame.world_from_camera_gt, frame.depth_m, f.camera, maps, options);
+    state.PauseTiming();
+    hits += hit_fraction(maps);
+    state.ResumeTiming();
+  }
+  state.counters["hit_fraction"] = hits / static_cast<double>(std::max<std::size_t>(k, 1));
+  state.SetLabel(f.origin);
+}
+BENCHMARK(BM_RaycastNear)->Args({80, 60})->Args({160, 120})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_MarchingCubes(benchmark::State& state) {
   const TsdfVolume& v = fused(frames().frames.size(), state.range(0));

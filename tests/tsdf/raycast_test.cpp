@@ -156,6 +156,92 @@ TEST_F(RaycastBall, PreviewShowsColourAndLitSurfaceWhereTheRayHits) {
   EXPECT_THROW(preview_image(lean), InvalidArgument);
 }
 
+// raycast_near with the depth the frame at that pose saw (the tracker's
+// model) against the full raycast: the same surface, found near the band.
+struct NearVsFull {
+  double hit_agreement = 0;  // pixels where both hit or both miss
+  double depth_within = 0;   // of the pixels both hit: depths within 0.1 voxel
+  double normal_within = 0;  // ... and normals within 2 degrees
+};
+NearVsFull near_vs_full(const TsdfVolume& v, const PinholeCamera& cam, const Pose& pose, const ImageF& depth,
+                        const PinholeCamera& depth_cam) {
+  RaycastMaps full, near;
+  RaycastOptions o;
+  o.compute_colors = false;
+  v.raycast(cam, pose, full, o);
+  v.raycast_near(cam, pose, depth, depth_cam, near, o);
+  int agree = 0, both = 0, depth_ok = 0, normal_ok = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const float a = full.depth_m(x, y), b = near.depth_m(x, y);
+      agree += (a > 0) == (b > 0);
+      if (a <= 0 || b <= 0) continue;
+      ++both;
+      if (std::abs(a - b) > 0.1 * kVoxel) continue;
+      ++depth_ok;
+      normal_ok += full.normal_in_camera(x, y).dot(near.normal_in_camera(x, y)) > std::cos(2.0 * M_PI / 180.0);
+      EXPECT_NEAR(near.vertex_in_camera(x, y).z(), b, 1e-6);
+    }
+  const double n = static_cast<double>(cam.width) * cam.height;
+  return {agree / n, static_cast<double>(depth_ok) / std::max(both, 1), static_cast<double>(normal_ok) / std::max(both, 1)};
+}
+
+TEST_F(RaycastBall, NearTheFramesDepthFindsTheSameSurfaceAsTheFullRaycast) {
+  const PinholeCamera frame_cam = testing::test_camera();
+  for (int k : {0, 7, 13}) {
+    const ImageF depth = scene_->render(frame_cam, (*poses_)[k], TsdfOptions{}.depth_max_m).depth_m;
+    // The tracker's case (a coarser model than the frame) and the frame's own resolution.
+    for (double scale : {0.25, 1.0}) {
+      const NearVsFull r = near_vs_full(*volume_, frame_cam.scaled(scale), (*poses_)[k], depth, frame_cam);
+      std::printf("pose %d, scale %.2f: hit agreement %.4f, depth within 0.1 voxel %.4f, normal within 2 deg %.4f\n", k,
+                  scale, r.hit_agreement, r.depth_within, r.normal_within);
+      EXPECT_GE(r.hit_agreement, 0.995) << "pose " << k << " scale " << scale;
+      EXPECT_GE(r.depth_within, 0.99) << "pose " << k << " scale " << scale;
+      EXPECT_GE(r.normal_within, 0.99) << "pose " << k << " scale " << scale;
+    }
+  }
+}
+
+TEST_F(RaycastBall, NearADepthWithoutSurfaceFallsBackToTheWholeRay) {
+  // Nothing seen, and a surface 20 cm in front of the truth (its band holds
+  // no crossing): every ray marches its whole range and finds what raycast finds.
+  const PinholeCamera cam = testing::test_camera();
+  const Pose& pose = (*poses_)[4];
+  ImageF nothing(cam.width, cam.height, 0.0f);
+  ImageF in_front = scene_->render(cam, pose, TsdfOptions{}.depth_max_m).depth_m;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      if (in_front(x, y) > 0.5f) in_front(x, y) -= 0.2f;
+  for (const ImageF* depth : {&nothing, &in_front}) {
+    const NearVsFull r = near_vs_full(*volume_, cam.scaled(0.5), pose, *depth, cam);
+    std::printf("hit agreement %.4f, depth within 0.1 voxel %.4f\n", r.hit_agreement, r.depth_within);
+    EXPECT_GE(r.hit_agreement, 0.999);
+    EXPECT_GE(r.depth_within, 0.99);
+  }
+}
+
+TEST_F(RaycastBall, NearIsDeterministicAcrossThreadCounts) {
+  const PinholeCamera cam = testing::test_camera();
+  const ImageF depth = scene_->render(cam, (*poses_)[2], TsdfOptions{}.depth_max_m).depth_m;
+  RaycastMaps a, b;
+  volume_->raycast_near(cam.scaled(0.25), (*poses_)[2], depth, cam, a);
+  {
+    ThreadLimit one(1);
+    volume_->raycast_near(cam.scaled(0.25), (*poses_)[2], depth, cam, b);
+  }
+  EXPECT_GT(hit_fraction(a), 0.3);
+  EXPECT_TRUE(a.depth_m == b.depth_m);
+  EXPECT_TRUE(a.normal_in_camera == b.normal_in_camera);
+  EXPECT_TRUE(a.color == b.color);
+}
+
+TEST(Raycast, NearRejectsADepthImageOfAnotherSize) {
+  TsdfVolume v;
+  RaycastMaps maps;
+  const PinholeCamera cam = testing::test_camera();
+  EXPECT_THROW(v.raycast_near(cam, Pose::Identity(), ImageF(cam.width / 2, cam.height), cam, maps), InvalidArgument);
+}
+
 TEST(Raycast, RejectsBadOptions) {
   TsdfVolume v;
   RaycastMaps maps;

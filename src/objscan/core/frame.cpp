@@ -2,17 +2,19 @@
 
 #include <cmath>
 
+#include "objscan/core/parallel.h"
+
 namespace objscan {
 
 void to_intensity(const ImageRgb8& color, ImageF& out) {
   out.resize(color.width(), color.height());
   constexpr float kScale = 1.0f / 255.0f;
-  for (int y = 0; y < color.height(); ++y) {
+  parallel_rows(color.height(), [&](int y) {
     const Rgb8* in = color.row(y);
     float* o = out.row(y);
     for (int x = 0; x < color.width(); ++x)
       o[x] = (0.299f * in[x].r + 0.587f * in[x].g + 0.114f * in[x].b) * kScale;
-  }
+  }, 32);
 }
 
 double valid_depth_fraction(const ImageF& depth_m) {

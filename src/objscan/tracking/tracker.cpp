@@ -88,7 +88,7 @@ void Tracker::accept(const RgbdFrame& frame, const Pose& world_from_camera, std:
   }
   report_.times.integrate_ms = ms_since(t0);
   t0 = Clock::now();
-  volume_.raycast(model_camera_, world_from_camera, model_, raycast_options_);
+  volume_.raycast_near(model_camera_, world_from_camera, frame.depth_m, camera_, model_, raycast_options_);
   report_.times.raycast_ms = ms_since(t0);
   // The step per frame interval; after a gap of n frames, (ref^-1 cur)^(1/n).
   if (initialised_) {

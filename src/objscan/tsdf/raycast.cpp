@@ -45,6 +45,49 @@ void write_pixel(const detail::RayParams& p, const RaycastOptions& o, int x, int
   if (o.compute_colors) maps.color(x, y) = Rgb8{to_u8(hit.rgb[0]), to_u8(hit.rgb[1]), to_u8(hit.rgb[2])};
 }
 
+// Where pixel (x, y) of a camera falls in a depth image taken from the same
+// centre (raycast_near): the depth pixels whose centres lie in its square.
+struct Footprint {
+  float sx, sy, ox, oy;  // depth pixel coordinate of pixel x: sx x + ox (and y)
+  int nx, ny;            // footprint size in depth pixels
+  int width, height;     // the depth image's size
+
+  Footprint(const PinholeCamera& cam, const PinholeCamera& depth_cam) {
+    sx = static_cast<float>(depth_cam.fx / cam.fx);
+    sy = static_cast<float>(depth_cam.fy / cam.fy);
+    ox = static_cast<float>(depth_cam.cx - cam.cx * sx);
+    oy = static_cast<float>(depth_cam.cy - cam.cy * sy);
+    nx = std::max(1, static_cast<int>(std::lround(sx)));
+    ny = std::max(1, static_cast<int>(std::lround(sy)));
+    width = depth_cam.width;
+    height = depth_cam.height;
+  }
+};
+
+// The [min, max] of the valid depths in pixel (x, y)'s footprint and the
+// depth at its centre (dmin where that is invalid); false if none.
+bool footprint_depths(const ImageF& depth, const Footprint& f, int x, int y, float lo, float hi, float& dmin,
+                      float& dmax, float& dmid) {
+  const int x0 = std::max(0, static_cast<int>(std::floor(f.sx * static_cast<float>(x) + f.ox - 0.5f * f.sx + 0.5f)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(f.sy * static_cast<float>(y) + f.oy - 0.5f * f.sy + 0.5f)));
+  const int x1 = std::min(f.width, x0 + f.nx), y1 = std::min(f.height, y0 + f.ny);
+  dmin = 1e30f;
+  dmax = 0.0f;
+  for (int yy = y0; yy < y1; ++yy) {
+    const float* row = depth.row(yy);
+    for (int xx = x0; xx < x1; ++xx) {
+      const float d = row[xx];
+      if (!(d >= lo && d <= hi)) continue;  // also rejects NaN
+      dmin = std::min(dmin, d);
+      dmax = std::max(dmax, d);
+    }
+  }
+  if (dmax <= 0.0f) return false;
+  const float c = depth(std::min(x0 + f.nx / 2, f.width - 1), std::min(y0 + f.ny / 2, f.height - 1));
+  dmid = c >= lo && c <= hi ? c : dmin;
+  return true;
+}
+
 }  // namespace
 
 double hit_fraction(const RaycastMaps& maps) {
@@ -85,6 +128,44 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& world_from_cam
           hit = detail::cast_ray(p, reader, blocks, static_cast<float>(x), static_cast<float>(y),
                                  options.compute_normals, options.compute_colors);
         write_pixel(p, options, x, y, hit, maps);
+      }
+  }, 4);
+}
+
+void TsdfVolume::raycast_near(const PinholeCamera& camera, const Pose& world_from_camera, const ImageF& depth_m,
+                              const PinholeCamera& depth_camera, RaycastMaps& maps,
+                              const RaycastOptions& options) const {
+  camera.check();
+  depth_camera.check();
+  options.check();
+  require(depth_m.width() == depth_camera.width && depth_m.height() == depth_camera.height,
+          "raycast_near: depth image is {}x{} but its camera is {}x{}", depth_m.width(), depth_m.height(),
+          depth_camera.width, depth_camera.height);
+  require(world_from_camera.matrix().allFinite(), "raycast_near: world_from_camera is not finite");
+  resize_maps(camera, options, maps);
+  const detail::RayParams p = ray_params(options_, options, camera, world_from_camera);
+  const Footprint foot(camera, depth_camera);
+  const float band = static_cast<float>(options_.sdf_trunc_m);
+  const int tiles_x = (camera.width + detail::kTilePx - 1) / detail::kTilePx;
+  const int tiles_y = (camera.height + detail::kTilePx - 1) / detail::kTilePx;
+  // The whole ray, where the footprint saw nothing or its band holds no crossing.
+  const auto whole = [&](detail::VoxelReader& reader, int x, int y) {
+    return detail::cast_ray_between(p, reader, static_cast<float>(x), static_cast<float>(y), p.depth_min_m,
+                                    p.depth_max_m, options.compute_normals, options.compute_colors);
+  };
+  parallel_for(0, static_cast<std::ptrdiff_t>(tiles_x) * tiles_y, [&](std::ptrdiff_t tile) {
+    const int x0 = static_cast<int>(tile % tiles_x) * detail::kTilePx, y0 = static_cast<int>(tile / tiles_x) * detail::kTilePx;
+    detail::VoxelReader reader(hash_, pool_, options.min_weight);
+    for (int y = y0; y < std::min(y0 + detail::kTilePx, camera.height); ++y)
+      for (int x = x0; x < std::min(x0 + detail::kTilePx, camera.width); ++x) {
+        float dmin, dmax, dmid;
+        detail::RayHit hit;
+        if (footprint_depths(depth_m, foot, x, y, p.depth_min_m, p.depth_max_m, dmin, dmax, dmid))
+          hit = detail::cast_ray_near(p, reader,
+                                      {static_cast<float>(x), static_cast<float>(y), std::max(dmin - band, p.depth_min_m),
+                                       std::min(dmax + band, p.depth_max_m), dmid},
+                                      options.compute_normals, options.compute_colors);
+        write_pixel(p, options, x, y, hit.depth_m > 0.0f ? hit : whole(reader, x, y), maps);
       }
   }, 4);
 }

@@ -10,6 +10,13 @@
 // Normals are the gradient of the trilinear interpolant at the hit, colours
 // trilinear. Pixels without a crossing have depth 0 and zero vertex / normal /
 // colour.
+//
+// raycast_near (the tracker's model, volume.h) knows roughly where each ray
+// meets the surface, from the depth image just integrated at that pose: no
+// bins; each ray searches [min - sdf_trunc, max + sdf_trunc] of the depths in
+// its pixel's footprint, starting with trilinear samples just short of the
+// footprint's centre depth, and marches its whole range through the hash
+// only where the footprint saw nothing or the band holds no crossing.
 #pragma once
 
 #include <cstdint>

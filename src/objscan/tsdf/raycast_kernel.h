@@ -54,4 +54,23 @@ struct TileBlocks {
 RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile, float u, float v,
                 bool want_normal, bool want_color);
 
+// Marches the ray of pixel (u, v) over depths [t0, t1] only, finding blocks
+// through the hash (no bins): the first + to - crossing there.
+RayHit cast_ray_between(const RayParams& p, VoxelReader& reader, float u, float v, float t0, float t1,
+                        bool want_normal, bool want_color);
+
+// A ray to search near a known depth: its pixel, the depths to search and
+// where the surface probably is.
+struct RayBand {
+  float u, v;
+  float t0, t1;
+  float t_guess;
+};
+
+// cast_ray_between over [t0, t1], starting in fine mode just short of
+// t_guess where the field there is positive (in front of the surface, the
+// usual case): a couple of trilinear samples instead of the march from t0.
+RayHit cast_ray_near(const RayParams& p, VoxelReader& reader, const RayBand& band, bool want_normal,
+                     bool want_color);
+
 }  // namespace objscan::tsdf::detail

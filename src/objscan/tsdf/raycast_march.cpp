@@ -155,15 +155,16 @@ struct March {
   float t;
   Prev prev;
   bool fine = false;
-  const float* interval;  // the tile's depth interval the ray is in (or the next one)
+  const float* interval;       // the depth interval the ray is in (or the next one)
+  const float* intervals_end;  // the end of the (z0, z1) pairs that may hold surface
 };
 
-// Moves past the tile's depth intervals that end before t; if t falls in a
-// gap between intervals (no block of the tile there), jumps to the next one.
-// False when no interval is left.
-bool skip_gaps(const TileBlocks& tile, March& m) {
-  while (m.interval != tile.intervals_end && m.interval[1] < m.t) m.interval += 2;
-  if (m.interval == tile.intervals_end) return false;
+// Moves past the depth intervals that end before t; if t falls in a gap
+// between intervals (no block there), jumps to the next one. False when no
+// interval is left.
+bool skip_gaps(March& m) {
+  while (m.interval != m.intervals_end && m.interval[1] < m.t) m.interval += 2;
+  if (m.interval == m.intervals_end) return false;
   if (m.t < m.interval[0]) {
     m.t = m.interval[0];
     m.prev = Prev{};
@@ -172,7 +173,7 @@ bool skip_gaps(const TileBlocks& tile, March& m) {
 }
 
 // A coarse step (nearest voxel); true when the ray enters fine mode at march.t.
-bool coarse_step(const RayParams& p, VoxelReader& reader, const TileBlocks& tile, const Ray& ray, March& m) {
+bool coarse_step(const RayParams& p, VoxelReader& reader, const Ray& ray, March& m) {
   const Eigen::Vector3f q = ray.at(m.t);
   const int gx = VoxelReader::floor_int(q.x() + 0.5f), gy = VoxelReader::floor_int(q.y() + 0.5f),
             gz = VoxelReader::floor_int(q.z() + 0.5f);
@@ -182,7 +183,7 @@ bool coarse_step(const RayParams& p, VoxelReader& reader, const TileBlocks& tile
     const float exit = block_exit(ray, m.t, gx >> kBlockShift, gy >> kBlockShift, gz >> kBlockShift);
     m.prev = b == nullptr ? Prev{} : Prev{Prev::kFar, exit - 0.01f * ray.t_per_vox, 1.0f};
     m.t = exit;
-    if (!skip_gaps(tile, m)) m.t = 1e30f;  // nothing farther in this tile
+    if (!skip_gaps(m)) m.t = 1e30f;  // nothing farther that may hold surface
     return false;
   }
   if (!reader.observed(*b, i)) {  // an unobserved voxel next to observed ones: walk on
@@ -198,10 +199,7 @@ bool coarse_step(const RayParams& p, VoxelReader& reader, const TileBlocks& tile
   return false;
 }
 
-}  // namespace
-
-RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile, float u, float v,
-                bool want_normal, bool want_color) {
+Ray make_ray(const RayParams& p, float u, float v) {
   Ray ray;
   ray.o = p.origin_vox;
   ray.d = p.world_from_camera_r * Eigen::Vector3f((u - p.cx) / p.fx, (v - p.cy) / p.fy, 1.0f) * p.inv_voxel;
@@ -209,12 +207,16 @@ RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile,
   ray.t_per_vox = 1.0f / ray.d.norm();
   ray.u = u;
   ray.v = v;
+  return ray;
+}
+
+// Marches from m.t to the first + to - crossing before t1 (no hit past t1).
+RayHit march(const RayParams& p, VoxelReader& reader, const Ray& ray, March m, float t1, bool want_normal,
+             bool want_color) {
   RayHit hit;
-  March m{first_entry(ray, tile, p.depth_min_m), Prev{}, false, tile.intervals};
-  const float t1 = std::min(tile.far, p.depth_max_m);
   while (m.t <= t1) {
     if (!m.fine) {
-      m.fine = coarse_step(p, reader, tile, ray, m);
+      m.fine = coarse_step(p, reader, ray, m);
       continue;
     }
     float f;
@@ -244,6 +246,34 @@ RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile,
     return hit;
   }
   return hit;
+}
+
+}  // namespace
+
+RayHit cast_ray(const RayParams& p, VoxelReader& reader, const TileBlocks& tile, float u, float v,
+                bool want_normal, bool want_color) {
+  const Ray ray = make_ray(p, u, v);
+  const March m{first_entry(ray, tile, p.depth_min_m), Prev{}, false, tile.intervals, tile.intervals_end};
+  return march(p, reader, ray, m, std::min(tile.far, p.depth_max_m), want_normal, want_color);
+}
+
+RayHit cast_ray_between(const RayParams& p, VoxelReader& reader, float u, float v, float t0, float t1,
+                        bool want_normal, bool want_color) {
+  const float interval[2] = {t0, t1};
+  const Ray ray = make_ray(p, u, v);
+  return march(p, reader, ray, March{t0, Prev{}, false, interval, interval + 2}, t1, want_normal, want_color);
+}
+
+RayHit cast_ray_near(const RayParams& p, VoxelReader& reader, const RayBand& band, bool want_normal,
+                     bool want_color) {
+  const Ray ray = make_ray(p, band.u, band.v);
+  const float interval[2] = {band.t0, band.t1};
+  // Fine mode from kNearVox short of the guess where the field there is
+  // positive (in front of the surface); else the whole band from its start.
+  March m{std::clamp(band.t_guess - kNearVox * ray.t_per_vox, band.t0, band.t1), Prev{}, true, interval, interval + 2};
+  float f;
+  if (!(reader.trilinear(ray.at(m.t), f) && f > 0.0f)) m = March{band.t0, Prev{}, false, interval, interval + 2};
+  return march(p, reader, ray, m, band.t1, want_normal, want_color);
 }
 
 }  // namespace objscan::tsdf::detail

@@ -76,6 +76,17 @@ class TsdfVolume {
   // size); see raycast.h. Reuses maps' buffers.
   void raycast(const PinholeCamera& camera, const Pose& world_from_camera, RaycastMaps& maps,
                const RaycastOptions& options = {}) const;
+  // The same view, for a pose at which `depth_m` (taken by depth_camera, the
+  // same optical centre and axis as `camera`, any resolution) was just
+  // integrated, as a tracker's model: each ray searches only the depths that
+  // depth image saw in its pixel's footprint, widened by sdf_trunc, and the
+  // whole [depth_min, depth_max] (blocks found through the hash) where it
+  // saw nothing or that band holds no crossing. It differs from raycast()
+  // only where a surface lies in front of the band: space the frame saw
+  // through, which this finds behind. Throws InvalidArgument if depth_m is
+  // not depth_camera's size.
+  void raycast_near(const PinholeCamera& camera, const Pose& world_from_camera, const ImageF& depth_m,
+                    const PinholeCamera& depth_camera, RaycastMaps& maps, const RaycastOptions& options = {}) const;
 
   // Marching cubes (Lorensen & Cline 1987) over all blocks: one vertex per
   // crossing edge (shared across block borders), coloured, with normals.

@@ -203,21 +203,34 @@ TEST_F(RaycastBall, NearTheFramesDepthFindsTheSameSurfaceAsTheFullRaycast) {
 }
 
 TEST_F(RaycastBall, NearADepthWithoutSurfaceFallsBackToTheWholeRay) {
-  // Nothing seen, and a surface 20 cm in front of the truth (its band holds
-  // no crossing): every ray marches its whole range and finds what raycast finds.
+  // Every depth 20 cm in front of the truth: the bands hold no crossing, every
+  // ray marches its whole range and finds what raycast finds.
   const PinholeCamera cam = testing::test_camera();
   const Pose& pose = (*poses_)[4];
-  ImageF nothing(cam.width, cam.height, 0.0f);
   ImageF in_front = scene_->render(cam, pose, TsdfOptions{}.depth_max_m).depth_m;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x)
       if (in_front(x, y) > 0.5f) in_front(x, y) -= 0.2f;
-  for (const ImageF* depth : {&nothing, &in_front}) {
-    const NearVsFull r = near_vs_full(*volume_, cam.scaled(0.5), pose, *depth, cam);
-    std::printf("hit agreement %.4f, depth within 0.1 voxel %.4f\n", r.hit_agreement, r.depth_within);
-    EXPECT_GE(r.hit_agreement, 0.999);
-    EXPECT_GE(r.depth_within, 0.99);
-  }
+  const NearVsFull r = near_vs_full(*volume_, cam.scaled(0.5), pose, in_front, cam);
+  EXPECT_GE(r.hit_agreement, 0.999);
+  EXPECT_GE(r.depth_within, 0.99);
+}
+
+TEST_F(RaycastBall, NearAHoleInTheDepthTakesTheNeighboursBandAndNothingSeenGivesNothing) {
+  const PinholeCamera cam = testing::test_camera();
+  const PinholeCamera model = cam.scaled(0.25);  // 4x4 depth pixels per model pixel
+  const Pose& pose = (*poses_)[6];
+  ImageF holed = scene_->render(cam, pose, TsdfOptions{}.depth_max_m).depth_m;
+  // Columns of model pixels 20-21 and rows 15-16 see nothing themselves.
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      if ((x >= 80 && x < 88) || (y >= 60 && y < 68)) holed(x, y) = 0.0f;
+  const NearVsFull r = near_vs_full(*volume_, model, pose, holed, cam);
+  EXPECT_GE(r.hit_agreement, 0.995);
+  EXPECT_GE(r.depth_within, 0.99);
+  RaycastMaps maps;
+  volume_->raycast_near(model, pose, ImageF(cam.width, cam.height, 0.0f), cam, maps);
+  EXPECT_EQ(hit_fraction(maps), 0.0);
 }
 
 TEST_F(RaycastBall, NearIsDeterministicAcrossThreadCounts) {

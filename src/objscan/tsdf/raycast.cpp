@@ -64,28 +64,38 @@ struct Footprint {
   }
 };
 
-// The [min, max] of the valid depths in pixel (x, y)'s footprint and the
-// depth at its centre (dmin where that is invalid); false if none.
-bool footprint_depths(const ImageF& depth, const Footprint& f, int x, int y, float lo, float hi, float& dmin,
-                      float& dmax, float& dmid) {
+// The valid depths in pixel (x, y)'s footprint.
+detail::FootprintDepths footprint_depths(const ImageF& depth, const Footprint& f, int x, int y, float lo, float hi) {
   const int x0 = std::max(0, static_cast<int>(std::floor(f.sx * static_cast<float>(x) + f.ox - 0.5f * f.sx + 0.5f)));
   const int y0 = std::max(0, static_cast<int>(std::floor(f.sy * static_cast<float>(y) + f.oy - 0.5f * f.sy + 0.5f)));
   const int x1 = std::min(f.width, x0 + f.nx), y1 = std::min(f.height, y0 + f.ny);
-  dmin = 1e30f;
-  dmax = 0.0f;
+  detail::FootprintDepths r{1e30f, 0.0f, 0.0f};
   for (int yy = y0; yy < y1; ++yy) {
     const float* row = depth.row(yy);
     for (int xx = x0; xx < x1; ++xx) {
       const float d = row[xx];
       if (!(d >= lo && d <= hi)) continue;  // also rejects NaN
-      dmin = std::min(dmin, d);
-      dmax = std::max(dmax, d);
+      r.dmin = std::min(r.dmin, d);
+      r.dmax = std::max(r.dmax, d);
     }
   }
-  if (dmax <= 0.0f) return false;
+  if (r.dmax <= 0.0f) return {};
   const float c = depth(std::min(x0 + f.nx / 2, f.width - 1), std::min(y0 + f.ny / 2, f.height - 1));
-  dmid = c >= lo && c <= hi ? c : dmin;
-  return true;
+  r.dmid = c >= lo && c <= hi ? c : r.dmin;
+  return r;
+}
+
+// The depth range of the 8 neighbours' footprints of pixel (x, y) (dmax = 0: none saw anything).
+detail::FootprintDepths neighbour_depths(const std::vector<detail::FootprintDepths>& fp, int w, int h, int x, int y) {
+  detail::FootprintDepths r{1e30f, 0.0f, 0.0f};
+  for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, h - 1); ++yy)
+    for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, w - 1); ++xx) {
+      const detail::FootprintDepths& n = fp[static_cast<std::size_t>(yy) * w + xx];
+      if (n.dmax <= 0.0f) continue;
+      r.dmin = std::min(r.dmin, n.dmin);
+      r.dmax = std::max(r.dmax, n.dmax);
+    }
+  return r.dmax > 0.0f ? r : detail::FootprintDepths{};
 }
 
 }  // namespace
@@ -148,25 +158,38 @@ void TsdfVolume::raycast_near(const PinholeCamera& camera, const Pose& world_fro
   const float band = static_cast<float>(options_.sdf_trunc_m);
   const int tiles_x = (camera.width + detail::kTilePx - 1) / detail::kTilePx;
   const int tiles_y = (camera.height + detail::kTilePx - 1) / detail::kTilePx;
-  // The whole ray, where the footprint saw nothing or its band holds no crossing.
-  const auto whole = [&](detail::VoxelReader& reader, int x, int y) {
-    return detail::cast_ray_between(p, reader, static_cast<float>(x), static_cast<float>(y), p.depth_min_m,
-                                    p.depth_max_m, options.compute_normals, options.compute_colors);
+  const int w = camera.width, h = camera.height;
+  maps.footprints.resize(static_cast<std::size_t>(w) * h);
+  parallel_rows(h, [&](int y) {
+    for (int x = 0; x < w; ++x)
+      maps.footprints[static_cast<std::size_t>(y) * w + x] = footprint_depths(depth_m, foot, x, y, p.depth_min_m, p.depth_max_m);
+  }, 4);
+  const auto ray = [&](detail::VoxelReader& reader, int x, int y) {
+    const float u = static_cast<float>(x), v = static_cast<float>(y);
+    const detail::FootprintDepths& f = maps.footprints[static_cast<std::size_t>(y) * w + x];
+    if (f.dmax > 0.0f) {
+      const detail::RayHit hit = detail::cast_ray_near(
+          p, reader, {u, v, std::max(f.dmin - band, p.depth_min_m), std::min(f.dmax + band, p.depth_max_m), f.dmid},
+          options.compute_normals, options.compute_colors);
+      if (hit.depth_m > 0.0f) return hit;
+      return detail::cast_ray_between(p, reader, u, v, p.depth_min_m, p.depth_max_m, options.compute_normals,
+                                      options.compute_colors);
+    }
+    // Nothing seen here: the neighbours' range, extended by its own spread
+    // (the depth may change by as much again over one more pixel, as on a
+    // floor seen at a grazing angle).
+    const detail::FootprintDepths n = neighbour_depths(maps.footprints, w, h, x, y);
+    if (n.dmax <= 0.0f) return detail::RayHit{};
+    const float spread = n.dmax - n.dmin + band;
+    return detail::cast_ray_between(p, reader, u, v, std::max(n.dmin - spread, p.depth_min_m),
+                                    std::min(n.dmax + spread, p.depth_max_m), options.compute_normals,
+                                    options.compute_colors);
   };
   parallel_for(0, static_cast<std::ptrdiff_t>(tiles_x) * tiles_y, [&](std::ptrdiff_t tile) {
     const int x0 = static_cast<int>(tile % tiles_x) * detail::kTilePx, y0 = static_cast<int>(tile / tiles_x) * detail::kTilePx;
     detail::VoxelReader reader(hash_, pool_, options.min_weight);
-    for (int y = y0; y < std::min(y0 + detail::kTilePx, camera.height); ++y)
-      for (int x = x0; x < std::min(x0 + detail::kTilePx, camera.width); ++x) {
-        float dmin, dmax, dmid;
-        detail::RayHit hit;
-        if (footprint_depths(depth_m, foot, x, y, p.depth_min_m, p.depth_max_m, dmin, dmax, dmid))
-          hit = detail::cast_ray_near(p, reader,
-                                      {static_cast<float>(x), static_cast<float>(y), std::max(dmin - band, p.depth_min_m),
-                                       std::min(dmax + band, p.depth_max_m), dmid},
-                                      options.compute_normals, options.compute_colors);
-        write_pixel(p, options, x, y, hit.depth_m > 0.0f ? hit : whole(reader, x, y), maps);
-      }
+    for (int y = y0; y < std::min(y0 + detail::kTilePx, h); ++y)
+      for (int x = x0; x < std::min(x0 + detail::kTilePx, w); ++x) write_pixel(p, options, x, y, ray(reader, x, y), maps);
   }, 4);
 }
 

@@ -16,7 +16,11 @@
 // bins; each ray searches [min - sdf_trunc, max + sdf_trunc] of the depths in
 // its pixel's footprint, starting with trilinear samples just short of the
 // footprint's centre depth, and marches its whole range through the hash
-// only where the footprint saw nothing or the band holds no crossing.
+// where that band holds no crossing. A ray whose footprint saw nothing
+// searches the depth range of its 8 neighbours' footprints, widened by that
+// range's own spread and sdf_trunc, and finds nothing if they saw nothing
+// either: the tracker matches the next frame's points, which rarely fall
+// where the last frame saw nothing around.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +33,14 @@
 
 namespace objscan::tsdf {
 
+namespace detail {
+// The depths a depth image saw in one pixel's footprint (raycast_near).
+struct FootprintDepths {
+  float dmin = 0.0f, dmax = 0.0f;  // dmax = 0: nothing seen
+  float dmid = 0.0f;               // at the footprint's centre (dmin where that is invalid)
+};
+}  // namespace detail
+
 struct RaycastMaps {
   ImageF depth_m;                           // depth along the optical axis; 0 = no surface
   Image<Eigen::Vector3f> vertex_in_camera;  // the surface point in the camera frame
@@ -38,6 +50,7 @@ struct RaycastMaps {
   // Scratch of the raycast (the visible blocks binned into image tiles),
   // kept here so that repeated raycasts allocate nothing.
   detail::TileBins bins;
+  std::vector<detail::FootprintDepths> footprints;  // raycast_near's, per pixel
 };
 
 // The fraction of pixels of `maps` with a surface.

@@ -80,11 +80,12 @@ class TsdfVolume {
   // same optical centre and axis as `camera`, any resolution) was just
   // integrated, as a tracker's model: each ray searches only the depths that
   // depth image saw in its pixel's footprint, widened by sdf_trunc, and the
-  // whole [depth_min, depth_max] (blocks found through the hash) where it
-  // saw nothing or that band holds no crossing. It differs from raycast()
-  // only where a surface lies in front of the band: space the frame saw
-  // through, which this finds behind. Throws InvalidArgument if depth_m is
-  // not depth_camera's size.
+  // whole [depth_min, depth_max] (blocks found through the hash) where that
+  // band holds no crossing; where the footprint saw nothing, near its
+  // neighbours' depths only (raycast.h). It differs from raycast() where a
+  // surface lies in front of the band (space the frame saw through: this
+  // finds what is behind) and where the frame saw nothing around a pixel.
+  // Throws InvalidArgument if depth_m is not depth_camera's size.
   void raycast_near(const PinholeCamera& camera, const Pose& world_from_camera, const ImageF& depth_m,
                     const PinholeCamera& depth_camera, RaycastMaps& maps, const RaycastOptions& options = {}) const;
 

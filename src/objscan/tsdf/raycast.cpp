@@ -98,6 +98,32 @@ detail::FootprintDepths neighbour_depths(const std::vector<detail::FootprintDept
   return r.dmax > 0.0f ? r : detail::FootprintDepths{};
 }
 
+// The checks and set-up both raycasts share (`what` names the caller in errors).
+detail::RayParams begin_raycast(const char* what, const TsdfOptions& vo, const PinholeCamera& camera,
+                                const Pose& world_from_camera, const RaycastOptions& options, RaycastMaps& maps) {
+  camera.check();
+  options.check();
+  require(world_from_camera.matrix().allFinite(), "{}: world_from_camera is not finite", what);
+  resize_maps(camera, options, maps);
+  return ray_params(vo, options, camera, world_from_camera);
+}
+
+// Writes cast(tile, reader, x, y) at every pixel, tile by tile in parallel
+// (neighbouring rays read the same blocks), one VoxelReader per tile.
+template <typename Cast>
+void trace_tiles(const PinholeCamera& camera, const BlockHash& hash, const BlockPool& pool, const detail::RayParams& p,
+                 const RaycastOptions& options, RaycastMaps& maps, Cast&& cast) {
+  const int tiles_x = (camera.width + detail::kTilePx - 1) / detail::kTilePx;
+  const int tiles_y = (camera.height + detail::kTilePx - 1) / detail::kTilePx;
+  parallel_for(0, static_cast<std::ptrdiff_t>(tiles_x) * tiles_y, [&](std::ptrdiff_t tile) {
+    const int x0 = static_cast<int>(tile % tiles_x) * detail::kTilePx, y0 = static_cast<int>(tile / tiles_x) * detail::kTilePx;
+    detail::VoxelReader reader(hash, pool, options.min_weight);
+    for (int y = y0; y < std::min(y0 + detail::kTilePx, camera.height); ++y)
+      for (int x = x0; x < std::min(x0 + detail::kTilePx, camera.width); ++x)
+        write_pixel(p, options, x, y, cast(static_cast<std::size_t>(tile), reader, x, y), maps);
+  }, 4);
+}
+
 }  // namespace
 
 double hit_fraction(const RaycastMaps& maps) {
@@ -110,61 +136,41 @@ double hit_fraction(const RaycastMaps& maps) {
 
 void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& world_from_camera, RaycastMaps& maps,
                          const RaycastOptions& options) const {
-  camera.check();
-  options.check();
-  require(world_from_camera.matrix().allFinite(), "raycast: world_from_camera is not finite");
-  resize_maps(camera, options, maps);
-  const detail::RayParams p = ray_params(options_, options, camera, world_from_camera);
+  const detail::RayParams p = begin_raycast("raycast", options_, camera, world_from_camera, options, maps);
   detail::bin_blocks(pool_, camera, world_from_camera.inverse(), static_cast<float>(options_.voxel_size_m),
                      p.depth_min_m, p.depth_max_m, p.free_block_min, maps.bins);
-  const int tiles_x = (camera.width + detail::kTilePx - 1) / detail::kTilePx;
-  const int tiles_y = (camera.height + detail::kTilePx - 1) / detail::kTilePx;
-  // Tile by tile: neighbouring rays read the same blocks.
-  parallel_for(0, static_cast<std::ptrdiff_t>(tiles_x) * tiles_y, [&](std::ptrdiff_t tile) {
-    const auto t = static_cast<std::size_t>(tile);
-    const detail::TileBlocks blocks{maps.bins.blocks.data() + maps.bins.offsets[t],
-                                    maps.bins.blocks.data() + maps.bins.offsets[t + 1],
-                                    maps.bins.footprints.data(),
+  const detail::TileBins& bins = maps.bins;
+  trace_tiles(camera, hash_, pool_, p, options, maps, [&](std::size_t t, detail::VoxelReader& reader, int x, int y) {
+    const detail::TileBlocks blocks{bins.blocks.data() + bins.offsets[t],
+                                    bins.blocks.data() + bins.offsets[t + 1],
+                                    bins.footprints.data(),
                                     &pool_,
-                                    maps.bins.tile_far[t],
-                                    maps.bins.intervals.data() + 2 * std::size_t{maps.bins.interval_offsets[t]},
-                                    maps.bins.intervals.data() + 2 * std::size_t{maps.bins.interval_offsets[t + 1]}};
-    const int x0 = static_cast<int>(tile % tiles_x) * detail::kTilePx, y0 = static_cast<int>(tile / tiles_x) * detail::kTilePx;
-    detail::VoxelReader reader(hash_, pool_, options.min_weight);
-    for (int y = y0; y < std::min(y0 + detail::kTilePx, camera.height); ++y)
-      for (int x = x0; x < std::min(x0 + detail::kTilePx, camera.width); ++x) {
-        detail::RayHit hit;
-        if (blocks.first != blocks.last)
-          hit = detail::cast_ray(p, reader, blocks, static_cast<float>(x), static_cast<float>(y),
-                                 options.compute_normals, options.compute_colors);
-        write_pixel(p, options, x, y, hit, maps);
-      }
-  }, 4);
+                                    bins.tile_far[t],
+                                    bins.intervals.data() + 2 * std::size_t{bins.interval_offsets[t]},
+                                    bins.intervals.data() + 2 * std::size_t{bins.interval_offsets[t + 1]}};
+    if (blocks.first == blocks.last) return detail::RayHit{};
+    return detail::cast_ray(p, reader, blocks, static_cast<float>(x), static_cast<float>(y), options.compute_normals,
+                            options.compute_colors);
+  });
 }
 
 void TsdfVolume::raycast_near(const PinholeCamera& camera, const Pose& world_from_camera, const ImageF& depth_m,
                               const PinholeCamera& depth_camera, RaycastMaps& maps,
                               const RaycastOptions& options) const {
-  camera.check();
   depth_camera.check();
-  options.check();
   require(depth_m.width() == depth_camera.width && depth_m.height() == depth_camera.height,
           "raycast_near: depth image is {}x{} but its camera is {}x{}", depth_m.width(), depth_m.height(),
           depth_camera.width, depth_camera.height);
-  require(world_from_camera.matrix().allFinite(), "raycast_near: world_from_camera is not finite");
-  resize_maps(camera, options, maps);
-  const detail::RayParams p = ray_params(options_, options, camera, world_from_camera);
+  const detail::RayParams p = begin_raycast("raycast_near", options_, camera, world_from_camera, options, maps);
   const Footprint foot(camera, depth_camera);
   const float band = static_cast<float>(options_.sdf_trunc_m);
-  const int tiles_x = (camera.width + detail::kTilePx - 1) / detail::kTilePx;
-  const int tiles_y = (camera.height + detail::kTilePx - 1) / detail::kTilePx;
   const int w = camera.width, h = camera.height;
   maps.footprints.resize(static_cast<std::size_t>(w) * h);
   parallel_rows(h, [&](int y) {
     for (int x = 0; x < w; ++x)
       maps.footprints[static_cast<std::size_t>(y) * w + x] = footprint_depths(depth_m, foot, x, y, p.depth_min_m, p.depth_max_m);
   }, 4);
-  const auto ray = [&](detail::VoxelReader& reader, int x, int y) {
+  trace_tiles(camera, hash_, pool_, p, options, maps, [&](std::size_t, detail::VoxelReader& reader, int x, int y) {
     const float u = static_cast<float>(x), v = static_cast<float>(y);
     const detail::FootprintDepths& f = maps.footprints[static_cast<std::size_t>(y) * w + x];
     if (f.dmax > 0.0f) {
@@ -184,13 +190,7 @@ void TsdfVolume::raycast_near(const PinholeCamera& camera, const Pose& world_fro
     return detail::cast_ray_between(p, reader, u, v, std::max(n.dmin - spread, p.depth_min_m),
                                     std::min(n.dmax + spread, p.depth_max_m), options.compute_normals,
                                     options.compute_colors);
-  };
-  parallel_for(0, static_cast<std::ptrdiff_t>(tiles_x) * tiles_y, [&](std::ptrdiff_t tile) {
-    const int x0 = static_cast<int>(tile % tiles_x) * detail::kTilePx, y0 = static_cast<int>(tile / tiles_x) * detail::kTilePx;
-    detail::VoxelReader reader(hash_, pool_, options.min_weight);
-    for (int y = y0; y < std::min(y0 + detail::kTilePx, h); ++y)
-      for (int x = x0; x < std::min(x0 + detail::kTilePx, w); ++x) write_pixel(p, options, x, y, ray(reader, x, y), maps);
-  }, 4);
+  });
 }
 
 }  // namespace objscan::tsdf

@@ -118,17 +118,39 @@ inline bool project(const IntegrateParams& p, const Row& row, RowState& s) {
   return true;
 }
 
+// Masked gathers written as one scalar load per lane: on the AMD Zen 4 this
+// was measured on, vpgatherdq / vpgatherdd made the whole kernel ~15% slower
+// than these loads (bench_tsdf BM_Integrate). Lanes out of the mask read
+// element 0 (there is always one) and give 0, as a masked gather does.
+// lane_indices writes the lanes' indices (0 out of the mask) for the loads into
+// `out`, which must be 32-byte aligned.
+inline __m256i lane_indices(__m256i index, __m256i mask, int (&out)[8]) {
+  _mm256_store_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(index, mask));
+  return mask;
+}
+inline __m256i load_u64x4(const long long* base, const int (&i)[8], __m256i mask, int half) {  // lanes 4 half + 0..3
+  const __m128i m = half == 0 ? _mm256_castsi256_si128(mask) : _mm256_extracti128_si256(mask, 1);
+  const int* k = i + 4 * half;
+  const __m256i v = _mm256_setr_epi64x(base[k[0]], base[k[1]], base[k[2]], base[k[3]]);
+  return _mm256_and_si256(v, _mm256_cvtepi32_epi64(m));
+}
+inline __m256i load_u32x8(const std::uint32_t* base, const int (&i)[8], __m256i mask) {
+  const __m256i v = _mm256_setr_epi32(static_cast<int>(base[i[0]]), static_cast<int>(base[i[1]]),
+                                      static_cast<int>(base[i[2]]), static_cast<int>(base[i[3]]),
+                                      static_cast<int>(base[i[4]]), static_cast<int>(base[i[5]]),
+                                      static_cast<int>(base[i[6]]), static_cast<int>(base[i[7]]));
+  return _mm256_and_si256(v, mask);
+}
+
 // The planes of the row's pixels: each PixelPlane (e, packed normal) is one
-// 64-bit element, so two 4-lane gathers fetch both fields of 8 pixels (half
-// the gathered elements of two 8-lane gathers), then split into e and normal.
+// 64-bit element, so two 4-lane loads fetch both fields of 8 pixels, then
+// split into e and normal.
 inline void gather_planes(const IntegrateParams& p, RowState& s) {
   static_assert(sizeof(PixelPlane) == 8 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
   const auto* planes = reinterpret_cast<const long long*>(p.planes);
-  const __m256i mask = _mm256_castps_si256(s.mask);
-  const __m256i lo = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), planes, _mm256_castsi256_si128(s.pixel),
-                                                 _mm256_cvtepi32_epi64(_mm256_castsi256_si128(mask)), 8);
-  const __m256i hi = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), planes, _mm256_extracti128_si256(s.pixel, 1),
-                                                 _mm256_cvtepi32_epi64(_mm256_extracti128_si256(mask, 1)), 8);
+  alignas(32) int idx[8];
+  const __m256i mask = lane_indices(s.pixel, _mm256_castps_si256(s.mask), idx);
+  const __m256i lo = load_u64x4(planes, idx, mask, 0), hi = load_u64x4(planes, idx, mask, 1);
   // Per 128-bit half, lo holds pixels (0, 1) | (2, 3) and hi (4, 5) | (6, 7);
   // the even 32-bit words are e, the odd ones the normals: 0 1 4 5 | 2 3 6 7.
   const __m256 e = _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(2, 0, 2, 0));
@@ -156,8 +178,9 @@ inline void fuse_row(const IntegrateParams& p, const Row& row, RowState& s, Voxe
   store_tsdf(b.tsdf + i, _mm256_blendv_ps(tsdf.v, fused.v, mask));
   _mm256_storeu_ps(b.weight + i, _mm256_blendv_ps(w.v, w_new.v, mask));
   if (p.rgbx == nullptr) return;
-  const __m256i rgbx = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(p.rgbx),
-                                                   s.pixel, _mm256_castps_si256(mask), 4);
+  alignas(32) int idx[8];
+  const __m256i colour_mask = lane_indices(s.pixel, _mm256_castps_si256(mask), idx);
+  const __m256i rgbx = load_u32x8(p.rgbx, idx, colour_mask);
   blend_channel8(b.r + i, channel(rgbx, 0), w, w_obs, inv_total, mask);
   blend_channel8(b.g + i, channel(rgbx, 8), w, w_obs, inv_total, mask);
   blend_channel8(b.b + i, channel(rgbx, 16), w, w_obs, inv_total, mask);
@@ -173,9 +196,27 @@ inline void integrate_rows(const IntegrateParams& p, const Row (&rows)[2], Voxel
   if (in1) fuse_row(p, rows[1], s[1], b, i1);
 }
 
+// Asks for slice z (the voxels with that z) of the block to be updated next:
+// blocks are far apart in memory, and the hardware prefetcher only follows
+// each block's arrays once it is inside them (10-15% of the kernel's time).
+// always_inline: GCC deems a function of prefetches alone free of side
+// effects and deletes its calls (pure-const analysis).
+[[gnu::always_inline]] inline void prefetch_slice(const VoxelBlock* next, int z) {
+  constexpr int kSlice = kBlockSide * kBlockSide;
+  const char* tsdf = reinterpret_cast<const char*>(next->tsdf + kSlice * z);  // 2 cache lines
+  const char* weight = reinterpret_cast<const char*>(next->weight + kSlice * z);  // 4 lines
+  _mm_prefetch(tsdf, _MM_HINT_T0);
+  _mm_prefetch(tsdf + 64, _MM_HINT_T0);
+  for (int k = 0; k < 4; ++k) _mm_prefetch(weight + 64 * k, _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(next->r + kSlice * z), _MM_HINT_T0);  // 1 line each
+  _mm_prefetch(reinterpret_cast<const char*>(next->g + kSlice * z), _MM_HINT_T0);
+  _mm_prefetch(reinterpret_cast<const char*>(next->b + kSlice * z), _MM_HINT_T0);
+}
+
 }  // namespace
 
-std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3], VoxelBlock& block) {
+std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3], VoxelBlock& block,
+                                  const VoxelBlock* next) {
   const float s = p.voxel_m * kBlockSide, v = p.voxel_m;
   const float ox = coords[0] * s, oy = coords[1] * s, oz = coords[2] * s;
   const float base[3] = {p.r[0] * ox + p.r[1] * oy + p.r[2] * oz + p.t[0],
@@ -188,11 +229,13 @@ std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3],
     return Row{F8(base[0] + p.r[1] * fy + p.r[2] * fz) + step_x, F8(base[1] + p.r[4] * fy + p.r[5] * fz) + step_y,
                F8(base[2] + p.r[7] * fy + p.r[8] * fz) + step_z};
   };
-  for (int z = 0; z < kBlockSide; ++z)
+  for (int z = 0; z < kBlockSide; ++z) {
+    if (next != nullptr) prefetch_slice(next, z);
     for (int y = 0; y < kBlockSide; y += 2) {
       const Row rows[2] = {row_at(y, z), row_at(y + 1, z)};
       integrate_rows(p, rows, block, kBlockSide * (y + kBlockSide * z), kBlockSide * (y + 1 + kBlockSide * z));
     }
+  }
   return block_min_tsdf(block);
 }
 

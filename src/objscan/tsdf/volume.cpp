@@ -98,7 +98,9 @@ IntegrateStats TsdfVolume::integrate(const RgbdFrame& frame, const PinholeCamera
     const std::int32_t b = visible_[static_cast<std::size_t>(k)];
     const Eigen::Vector3i& c = pool_.coords(b);
     const int coords[3] = {c.x(), c.y(), c.z()};
-    pool_.set_min_tsdf(b, simd ? detail::integrate_block_avx2(params, coords, pool_.block(b))
+    const std::size_t n = static_cast<std::size_t>(k) + 1;
+    const VoxelBlock* next = n < visible_.size() ? &pool_.block(visible_[n]) : nullptr;
+    pool_.set_min_tsdf(b, simd ? detail::integrate_block_avx2(params, coords, pool_.block(b), next)
                                : detail::integrate_block_scalar(params, coords, pool_.block(b)));
   }, 4);
   stats.integrate_ms = ms_since(t0);

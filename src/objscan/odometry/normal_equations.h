@@ -54,26 +54,32 @@ struct NormalEquations {
 // The terms of one image row, summed in float (at most a few hundred terms,
 // relative rounding ~1e-5, far below what Gauss-Newton needs), then added to
 // the double NormalEquations once per row: the per-pixel work stays in float.
+// H is kept as full 6x8 rows (J padded with zeros) so that every loop has a
+// fixed trip count and vectorises; each stored element sums the same products
+// (w J_i) J_j in the same order as a triangular loop would.
 struct RowAccumulator {
-  float h[21] = {};
-  float g[6] = {};
+  static constexpr int kPad = 8;
+  alignas(32) float h[6][kPad] = {};
+  alignas(32) float g[kPad] = {};
   float sum_wr2 = 0.0f;
   int count = 0;
 
   void add(const Vector6f& J, float r, float w) {
-    int k = 0;
-    for (int i = 0; i < 6; ++i) {
-      const float wji = w * J[i];
-      for (int j = i; j < 6; ++j) h[k++] += wji * J[j];
-      g[i] += wji * r;
-    }
+    alignas(32) float j[kPad] = {J[0], J[1], J[2], J[3], J[4], J[5], 0.0f, 0.0f};
+    alignas(32) float wj[kPad];
+    for (int k = 0; k < kPad; ++k) wj[k] = w * j[k];
+    for (int i = 0; i < 6; ++i)
+      for (int k = 0; k < kPad; ++k) h[i][k] += wj[i] * j[k];
+    for (int k = 0; k < kPad; ++k) g[k] += wj[k] * r;
     sum_wr2 += w * r * r;
     ++count;
   }
 
   void flush(NormalEquations& ne) const {
-    for (int k = 0; k < 21; ++k) ne.h[static_cast<std::size_t>(k)] += h[k];
-    for (int k = 0; k < 6; ++k) ne.g[static_cast<std::size_t>(k)] += g[k];
+    std::size_t k = 0;
+    for (int i = 0; i < 6; ++i)
+      for (int j = i; j < 6; ++j) ne.h[k++] += h[i][j];
+    for (int i = 0; i < 6; ++i) ne.g[static_cast<std::size_t>(i)] += g[i];
     ne.sum_wr2 += sum_wr2;
     ne.count += count;
   }

@@ -3,6 +3,7 @@
 // registered onto the depth camera's grid, its colour matches what a colour
 // camera at the depth camera would have seen.
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +78,34 @@ TEST(ColorRegistration, RegisteredColourMatchesTheDepthCamerasView) {
   to_intensity(registered, expected);
   EXPECT_FLOAT_EQ(out.intensity(320, 240), expected(320, 240));
   EXPECT_THROW(preprocess(f, o, out), InvalidArgument);  // needs the camera
+}
+
+// The 8-bit fixed-point bilinear sample: the SSE2 form equals the integer
+// formula for every weight pair, and the formula interpolates (exact at the
+// corners, a blend of them in between).
+TEST(ColorRegistration, BilinearSampleIsExactAndTheSimdFormAgrees) {
+  std::uint32_t state = 12345u;
+  const auto next = [&] { return static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24); };
+  Rgb8 a[3], c[3];
+  for (int trial = 0; trial < 8; ++trial) {
+    for (int k = 0; k < 3; ++k) a[k] = Rgb8{next(), next(), next()}, c[k] = Rgb8{next(), next(), next()};
+    if (trial == 0) a[0] = c[1] = Rgb8{255, 255, 255}, a[1] = c[0] = Rgb8{0, 0, 0};
+    EXPECT_EQ(detail::bilinear_rgb8(a, c, 0, 0).g, a[0].g);
+    EXPECT_EQ(detail::bilinear_rgb8(a, c, 256, 0).r, a[1].r);
+    EXPECT_EQ(detail::bilinear_rgb8(a, c, 0, 256).b, c[0].b);
+    EXPECT_EQ(detail::bilinear_rgb8(a, c, 256, 256).g, c[1].g);
+    for (int wy = 0; wy <= 256; ++wy)
+      for (int wx = 0; wx <= 256; ++wx) {
+        const Rgb8 s = detail::bilinear_rgb8(a, c, wx, wy);
+        const double fx = wx / 256.0, fy = wy / 256.0;
+        const double r = (1 - fy) * ((1 - fx) * a[0].r + fx * a[1].r) + fy * ((1 - fx) * c[0].r + fx * c[1].r);
+        ASSERT_NEAR(s.r, r, 0.5 + 1e-9) << wx << " " << wy;
+#if defined(__SSE2__)
+        const Rgb8 v = detail::bilinear_rgb8_sse2(a, c, wx, wy);
+        ASSERT_TRUE(v.r == s.r && v.g == s.g && v.b == s.b) << "trial " << trial << " wx " << wx << " wy " << wy;
+#endif
+      }
+  }
 }
 
 TEST(ColorRegistration, ParsesPresetsAndValues) {

@@ -91,15 +91,14 @@ void register_color(const ImageF& depth_m, const ImageRgb8& color, const Pinhole
                 [&](int x, int y, int x0, int y0, float ax, float ay) {
                   const Rgb8* a = color.row(y0) + x0;
                   const Rgb8* c = color.row(y0 + 1) + x0;
-                  // 8-bit fixed-point weights summing to 256.
                   const int wx = int(ax * 256.0f + 0.5f), wy = int(ay * 256.0f + 0.5f);
-                  const int w11 = wx * wy, w01 = (256 - wx) * wy, w10 = wx * (256 - wy);
-                  const int w00 = 65536 - w11 - w01 - w10;
-                  const auto ch = [&](std::uint8_t p00, std::uint8_t p10, std::uint8_t p01, std::uint8_t p11) {
-                    return static_cast<std::uint8_t>((w00 * p00 + w10 * p10 + w01 * p01 + w11 * p11 + 32768) >> 16);
-                  };
-                  out.row(y)[x] = Rgb8{ch(a[0].r, a[1].r, c[0].r, c[1].r), ch(a[0].g, a[1].g, c[0].g, c[1].g),
-                                       ch(a[0].b, a[1].b, c[0].b, c[1].b)};
+#if defined(__SSE2__)
+                  if (x0 + 2 < color.width()) {  // the 8-byte loads stay inside the rows
+                    out.row(y)[x] = detail::bilinear_rgb8_sse2(a, c, wx, wy);
+                    return;
+                  }
+#endif
+                  out.row(y)[x] = detail::bilinear_rgb8(a, c, wx, wy);
                 });
 }
 

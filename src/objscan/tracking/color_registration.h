@@ -15,7 +15,12 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <Eigen/Core>
 
@@ -64,6 +69,45 @@ inline Eigen::Vector2f color_coordinate(float x, float y, float z, const ColorPr
   const float iz = 1.0f / pz;
   return {p.fx * (xn * z + p.tx) * iz + p.cx, p.fy * (yn * z + p.ty) * iz + p.cy};
 }
+
+// Bilinear interpolation of an RGB8 image at fractions (wx, wy) / 256 of the
+// way from texel a[0] to a[1] and from row a to row c (a[0], a[1], c[0],
+// c[1] the four texels): 8-bit fixed-point weights, rounded to nearest.
+// Integer maths, exact: (256-wx)(256-wy) a0 + wx(256-wy) a1 + (256-wx)wy c0
+// + wx wy c1, plus 2^15, over 2^16.
+inline Rgb8 bilinear_rgb8(const Rgb8* a, const Rgb8* c, int wx, int wy) {
+  const auto ch = [&](std::uint8_t p00, std::uint8_t p10, std::uint8_t p01, std::uint8_t p11) {
+    const int top = (256 - wx) * p00 + wx * p10, bottom = (256 - wx) * p01 + wx * p11;
+    return static_cast<std::uint8_t>(((256 - wy) * top + wy * bottom + 32768) >> 16);
+  };
+  return Rgb8{ch(a[0].r, a[1].r, c[0].r, c[1].r), ch(a[0].g, a[1].g, c[0].g, c[1].g),
+              ch(a[0].b, a[1].b, c[0].b, c[1].b)};
+}
+
+#if defined(__SSE2__)
+// The same, bit for bit, three channels at once (SSE2, so every x86-64 CPU).
+// Reads 8 bytes at a and at c (the two texels and 2 bytes past them): a[2]
+// must be inside the image. The row sums (256-wx) p0 + wx p1 <= 65280 fit
+// 16-bit lanes; the column sum <= 2^24, so float holds it (and the +2^15,
+// and the exact division by 2^16) without rounding.
+inline Rgb8 bilinear_rgb8_sse2(const Rgb8* a, const Rgb8* c, int wx, int wy) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i pa = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a)), zero);
+  const __m128i pc = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(c)), zero);
+  const __m128i wl = _mm_set1_epi16(static_cast<short>(256 - wx)), wr = _mm_set1_epi16(static_cast<short>(wx));
+  // Lanes 0-2: (256 - wx) p0 + wx p1, p1 three lanes (one texel) further on.
+  const auto row = [&](__m128i p) { return _mm_add_epi16(_mm_mullo_epi16(p, wl), _mm_srli_si128(_mm_mullo_epi16(p, wr), 6)); };
+  const __m128 top = _mm_cvtepi32_ps(_mm_unpacklo_epi16(row(pa), zero));
+  const __m128 bottom = _mm_cvtepi32_ps(_mm_unpacklo_epi16(row(pc), zero));
+  const __m128 sum = _mm_add_ps(_mm_mul_ps(top, _mm_set1_ps(static_cast<float>(256 - wy))),
+                                _mm_mul_ps(bottom, _mm_set1_ps(static_cast<float>(wy))));
+  const __m128 scaled = _mm_mul_ps(_mm_add_ps(sum, _mm_set1_ps(32768.0f)), _mm_set1_ps(1.0f / 65536.0f));
+  const __m128i q = _mm_cvttps_epi32(scaled);
+  const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(q, q), zero);
+  const auto v = static_cast<std::uint32_t>(_mm_cvtsi128_si32(bytes));
+  return Rgb8{static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v >> 16)};
+}
+#endif
 
 }  // namespace detail
 

@@ -96,7 +96,9 @@ inline Rgb8 bilinear_rgb8_sse2(const Rgb8* a, const Rgb8* c, int wx, int wy) {
   const __m128i pc = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(c)), zero);
   const __m128i wl = _mm_set1_epi16(static_cast<short>(256 - wx)), wr = _mm_set1_epi16(static_cast<short>(wx));
   // Lanes 0-2: (256 - wx) p0 + wx p1, p1 three lanes (one texel) further on.
-  const auto row = [&](__m128i p) { return _mm_add_epi16(_mm_mullo_epi16(p, wl), _mm_srli_si128(_mm_mullo_epi16(p, wr), 6)); };
+  const auto row = [&](__m128i p) {
+    return _mm_add_epi16(_mm_mullo_epi16(p, wl), _mm_srli_si128(_mm_mullo_epi16(p, wr), 6));
+  };
   const __m128 top = _mm_cvtepi32_ps(_mm_unpacklo_epi16(row(pa), zero));
   const __m128 bottom = _mm_cvtepi32_ps(_mm_unpacklo_epi16(row(pc), zero));
   const __m128 sum = _mm_add_ps(_mm_mul_ps(top, _mm_set1_ps(static_cast<float>(256 - wy))),

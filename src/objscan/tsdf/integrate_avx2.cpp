@@ -124,9 +124,8 @@ inline bool project(const IntegrateParams& p, const Row& row, RowState& s) {
 // element 0 (there is always one) and give 0, as a masked gather does.
 // lane_indices writes the lanes' indices (0 out of the mask) for the loads into
 // `out`, which must be 32-byte aligned.
-inline __m256i lane_indices(__m256i index, __m256i mask, int (&out)[8]) {
+inline void lane_indices(__m256i index, __m256i mask, int (&out)[8]) {
   _mm256_store_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(index, mask));
-  return mask;
 }
 inline __m256i load_u64x4(const long long* base, const int (&i)[8], __m256i mask, int half) {  // lanes 4 half + 0..3
   const __m128i m = half == 0 ? _mm256_castsi256_si128(mask) : _mm256_extracti128_si256(mask, 1);
@@ -149,7 +148,8 @@ inline void gather_planes(const IntegrateParams& p, RowState& s) {
   static_assert(sizeof(PixelPlane) == 8 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
   const auto* planes = reinterpret_cast<const long long*>(p.planes);
   alignas(32) int idx[8];
-  const __m256i mask = lane_indices(s.pixel, _mm256_castps_si256(s.mask), idx);
+  const __m256i mask = _mm256_castps_si256(s.mask);
+  lane_indices(s.pixel, mask, idx);
   const __m256i lo = load_u64x4(planes, idx, mask, 0), hi = load_u64x4(planes, idx, mask, 1);
   // Per 128-bit half, lo holds pixels (0, 1) | (2, 3) and hi (4, 5) | (6, 7);
   // the even 32-bit words are e, the odd ones the normals: 0 1 4 5 | 2 3 6 7.
@@ -179,8 +179,8 @@ inline void fuse_row(const IntegrateParams& p, const Row& row, RowState& s, Voxe
   _mm256_storeu_ps(b.weight + i, _mm256_blendv_ps(w.v, w_new.v, mask));
   if (p.rgbx == nullptr) return;
   alignas(32) int idx[8];
-  const __m256i colour_mask = lane_indices(s.pixel, _mm256_castps_si256(mask), idx);
-  const __m256i rgbx = load_u32x8(p.rgbx, idx, colour_mask);
+  lane_indices(s.pixel, _mm256_castps_si256(mask), idx);
+  const __m256i rgbx = load_u32x8(p.rgbx, idx, _mm256_castps_si256(mask));
   blend_channel8(b.r + i, channel(rgbx, 0), w, w_obs, inv_total, mask);
   blend_channel8(b.g + i, channel(rgbx, 8), w, w_obs, inv_total, mask);
   blend_channel8(b.b + i, channel(rgbx, 16), w, w_obs, inv_total, mask);

@@ -2,10 +2,14 @@
 #include "objscan/tsdf/pixel_prep.h"
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "analytic_scene.h"
+#include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/voxel_math.h"
 
 namespace objscan::tsdf {
@@ -43,6 +47,57 @@ TEST(PixelPrep, PlanesOfATiltedPlaneAreThatPlane) {
   ASSERT_GT(checked, 10000);
   EXPECT_LT(worst_n, 3e-3);     // 10-bit components
   EXPECT_LT(worst_sdf, 2e-4);   // metres: a thirtieth of a voxel
+}
+
+// A depth image with everything the planes must cope with: a ball's contour
+// over the floor, noise, holes (0, NaN), depths out of range and jumps.
+ImageF rough_depth(const PinholeCamera& cam, int width) {
+  const testing::AnalyticScene scene = testing::ball_on_floor();
+  const RgbdFrame f = scene.render(cam, testing::look_at(Eigen::Vector3d(0.5, -0.6, 0.5), Eigen::Vector3d(0, 0, 0.1)));
+  ImageF d(width, cam.height);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  std::uniform_int_distribution<int> pick(0, 99);
+  for (int y = 0; y < d.height(); ++y)
+    for (int x = 0; x < width; ++x) {
+      float v = f.depth_m(std::min(x, cam.width - 1), y) + noise(rng);
+      const int k = pick(rng);
+      if (k == 0) v = 0.0f;
+      if (k == 1) v = std::numeric_limits<float>::quiet_NaN();
+      if (k == 2) v = 3.5f;                                // beyond depth_max
+      if (k == 3) v *= 1.15f;                              // across an edge
+      if (k == 4) v = 0.05f;                               // nearer than depth_min
+      d(x, y) = v;
+    }
+  return d;
+}
+
+TEST(PixelPrep, Avx2PathMatchesThePortableLoopBitForBit) {
+  if (!detail::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+  const PinholeCamera cam = testing::test_camera();
+  int estimated = 0;
+  for (const int width : {cam.width, cam.width - 3, 17, 9}) {  // widths off the 8-pixel grid too
+    const ImageF depth = rough_depth(cam, width);
+    PinholeCamera c = cam;
+    c.width = width;
+    for (const bool point_to_plane : {true, false})
+      for (const bool contours : {true, false}) {
+        detail::PixelPrepOptions o{point_to_plane, contours, 0.04f, 0.1f, 3.0f};
+        detail::PixelPrep fast, portable;
+        fast.compute(depth, c, o);
+        o.use_avx2 = false;
+        portable.compute(depth, c, o);
+        ASSERT_EQ(fast.planes().size(), portable.planes().size());
+        for (std::size_t i = 0; i < fast.planes().size(); ++i) {
+          const detail::PixelPlane &a = fast.planes()[i], &b = portable.planes()[i];
+          ASSERT_EQ(std::memcmp(&a.e, &b.e, sizeof a.e), 0) << "width " << width << " pixel " << i << ": e " << a.e
+                                                            << " vs " << b.e;
+          ASSERT_EQ(a.normal, b.normal) << "width " << width << " pixel " << i;
+          estimated += point_to_plane && b.normal != math::pack_normal(0.0f, 0.0f, -1.0f);
+        }
+      }
+  }
+  EXPECT_GT(estimated, 50000);  // the planes were estimated, not all projective
 }
 
 TEST(PixelPrep, PackedNormalsRoundTrip) {

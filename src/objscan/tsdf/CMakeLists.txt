@@ -3,16 +3,18 @@ set(tsdf_sources
   allocate.cpp block_hash.cpp block_pool.cpp cpu_features.cpp integrate_scalar.cpp
   marching_cubes.cpp mc_emit.cpp options.cpp pixel_prep.cpp preview.cpp raycast.cpp raycast_march.cpp raycast_bins.cpp
   volume.cpp)
-# The AVX2 integration kernel is compiled for AVX2 + FMA on its own and chosen
-# at run time (cpu_features.cpp), so the default build stays generic x86-64.
+# The AVX2 kernels (integration, pixel preparation) are compiled for AVX2 +
+# FMA on their own and chosen at run time (cpu_features.cpp), so the default
+# build stays generic x86-64.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  list(APPEND tsdf_sources integrate_avx2.cpp)
-  # No FMA contraction, here or in the scalar kernel: both kernels then give
-  # bit-identical voxels, and results do not depend on the CPU.
-  set_source_files_properties(integrate_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+  list(APPEND tsdf_sources integrate_avx2.cpp pixel_prep_avx2.cpp)
+  # No FMA contraction, here or in the scalar kernels: both paths then give
+  # bit-identical results, which do not depend on the CPU.
+  set_source_files_properties(integrate_avx2.cpp pixel_prep_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
   set(tsdf_avx2 ON)
 endif()
-set_source_files_properties(integrate_scalar.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(integrate_scalar.cpp pixel_prep.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 objscan_library(tsdf
   SOURCES ${tsdf_sources}
   PUBLIC_DEPS objscan::core)

@@ -1,39 +1,26 @@
 // The integration kernel with AVX2 + FMA: the 8 voxels of a block row are the
 // 8 lanes of a register, and the voxel maths are voxel_math.h's templates
-// instantiated for the lane type F8. This file alone is compiled with
-// -mavx2 -mfma; everything it defines has internal linkage (anonymous
+// instantiated for the lane type F8 (simd_avx2.h). This file alone is
+// compiled with -mavx2 -mfma; what it defines has internal linkage (anonymous
 // namespace) except integrate_block_avx2, which is only called after
-// cpu_has_avx2(), so no AVX2 code can leak into a generic build's paths.
+// cpu_has_avx2(), so no AVX2 code can leak into a generic build's paths (the
+// inline lane operators of simd_avx2.h are included by AVX2 files only).
 #include <immintrin.h>
 
 #include <cstddef>
 
 #include "objscan/tsdf/integrate_kernel.h"
+#include "objscan/tsdf/simd_avx2.h"
 #include "objscan/tsdf/voxel_math.h"
 
 namespace objscan::tsdf::detail {
 
 namespace {
 
-struct F8 {
-  __m256 v;
-  F8(__m256 x) : v(x) {}  // NOLINT: implicit, like a float
-  explicit F8(float s) : v(_mm256_set1_ps(s)) {}
-};
-inline F8 operator+(F8 a, F8 b) { return _mm256_add_ps(a.v, b.v); }
-inline F8 operator-(F8 a, F8 b) { return _mm256_sub_ps(a.v, b.v); }
-inline F8 operator*(F8 a, F8 b) { return _mm256_mul_ps(a.v, b.v); }
-inline F8 operator/(F8 a, F8 b) { return _mm256_div_ps(a.v, b.v); }
-inline F8 min_of(F8 a, F8 b) { return _mm256_min_ps(a.v, b.v); }
-inline F8 max_of(F8 a, F8 b) { return _mm256_max_ps(a.v, b.v); }
-struct M8 {  // a lane mask (all bits set = true)
-  __m256 v;
-};
-inline M8 operator&&(M8 a, M8 b) { return {_mm256_and_ps(a.v, b.v)}; }
-inline M8 operator>=(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_GE_OQ)}; }
-inline F8 select(M8 m, F8 a, F8 b) { return _mm256_blendv_ps(b.v, a.v, m.v); }
-
-inline __m256 lane_offsets() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
+using avx2::F8;
+using avx2::lane_offsets;
+using avx2::M8;
+using avx2::unpack_normal;
 
 // 8 channel bytes -> 8 floats, and back (v + 0.5 truncated, as blend_channel).
 inline __m256 load_u8(const std::uint8_t* p) {
@@ -69,13 +56,6 @@ inline std::int16_t block_min_tsdf(const VoxelBlock& b) {
   h = _mm_min_epi16(h, _mm_shuffle_epi32(h, 0xb1));
   h = _mm_min_epi16(h, _mm_shufflelo_epi16(h, 0xb1));
   return static_cast<std::int16_t>(_mm_extract_epi16(h, 0));
-}
-
-// Component k of 8 packed normals (as math::unpack_normal).
-inline F8 unpack_normal(__m256i w, int k) {
-  const __m128i left = _mm_cvtsi32_si128(22 - 10 * k), right = _mm_cvtsi32_si128(22);
-  return _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(_mm256_sll_epi32(w, left), right)),
-                       _mm256_set1_ps(1.0f / 511.0f));
 }
 
 inline __m256 channel(__m256i rgbx, int shift) {

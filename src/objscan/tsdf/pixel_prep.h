@@ -37,6 +37,7 @@ struct PixelPrepOptions {
   float sdf_trunc_m = 0.04f;   // depth step that makes a contour
   float depth_min_m = 0.1f;    // valid depth range
   float depth_max_m = 3.0f;
+  bool use_avx2 = true;        // AVX2 where the CPU has it (bit-identical; false: the portable loop, for tests)
 };
 
 class PixelPrep {

@@ -13,6 +13,8 @@ namespace objscan::tsdf::math {
 inline float min_of(float a, float b) { return a < b ? a : b; }
 inline float max_of(float a, float b) { return a > b ? a : b; }
 inline float select(bool m, float a, float b) { return m ? a : b; }
+inline float abs_of(float a) { return std::abs(a); }
+inline float sqrt_of(float a) { return std::sqrt(a); }
 
 // The signed distance of a voxel at p (camera frame) from the plane its pixel
 // sees, m . p + e (pixel_prep.h): positive in front of the surface. With
@@ -53,6 +55,45 @@ inline std::uint32_t pack_normal(float x, float y, float z) {
 // Component k (0, 1, 2) of a packed normal.
 inline float unpack_normal(std::uint32_t w, int k) {
   return static_cast<float>(static_cast<std::int32_t>(w << (22 - 10 * k)) >> 22) * (1.0f / 511.0f);
+}
+
+// A neighbour at depth d is on the same surface as a pixel at d0 (not across
+// a depth edge): within kMaxJumpFraction of d0 (pixel_prep.h).
+inline constexpr float kMaxJumpFraction = 0.1f;
+template <class T>
+inline auto valid_step(T d, T d0) {
+  return d > T(0.0f) && abs_of(d - d0) <= T(kMaxJumpFraction) * d0;
+}
+
+// The unit normal m (toward the camera) of the surface at a pixel of depth d0
+// and normalised image coordinates (a0, b0), from its neighbours' depths left
+// and right (dl, dr) and above and below (du, dd), pixels ifx / ify apart in
+// a and b: the cross product of the tangents P(+1) - P(-1) along x and y for
+// P = d (a, b, 1), one-sided where a neighbour is across an edge. False (the
+// mask) where both neighbours of an axis are, or the tangents are parallel.
+template <class T>
+inline auto pixel_normal(T dl, T d0, T dr, T du, T dd, T a0, T b0, T ifx, T ify, T (&m)[3]) {
+  const auto l = valid_step(dl, d0), r = valid_step(dr, d0), u = valid_step(du, d0), d = valid_step(dd, d0);
+  // The difference's ends: -1, 0 or +1 pixels along each axis.
+  const T xa = select(l, T(-1.0f), T(0.0f)), xb = select(r, T(1.0f), T(0.0f));
+  const T ya = select(u, T(-1.0f), T(0.0f)), yb = select(d, T(1.0f), T(0.0f));
+  const T dxa = select(l, dl, d0), dxb = select(r, dr, d0), dya = select(u, du, d0), dyb = select(d, dd, d0);
+  const T tx0 = dxb * (a0 + xb * ifx) - dxa * (a0 + xa * ifx), tx1 = (dxb - dxa) * b0, tx2 = dxb - dxa;
+  const T ty0 = (dyb - dya) * a0, ty1 = dyb * (b0 + yb * ify) - dya * (b0 + ya * ify), ty2 = dyb - dya;
+  const T n0 = tx1 * ty2 - tx2 * ty1, n1 = tx2 * ty0 - tx0 * ty2, n2 = tx0 * ty1 - tx1 * ty0;
+  const T len = sqrt_of(n0 * n0 + n1 * n1 + n2 * n2);
+  // Toward the camera: m . P < 0 for P = d0 (a0, b0, 1).
+  const T s = select(n0 * a0 + n1 * b0 + n2 > T(0.0f), T(-1.0f) / len, T(1.0f) / len);
+  m[0] = n0 * s;
+  m[1] = n1 * s;
+  m[2] = n2 * s;
+  return (l || r) && (u || d) && len > T(0.0f);
+}
+
+// The offset e of the plane m . p + e = 0 through P = d (a, b, 1).
+template <class T>
+inline T plane_offset(T mx, T my, T mz, T a, T b, T d) {
+  return -d * (mx * a + my * b + mz);
 }
 
 // The weight of one observation: 1, or contour_weight for free space

@@ -9,6 +9,13 @@
 
 namespace objscan {
 
+// floor(v) as an int, for |v| < 2^31: a truncation and a correction, where
+// std::floor is a libm call on x86-64 without SSE4.1 (the default target).
+inline int floor_to_int(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
+
 struct PinholeCamera {
   double fx = 525.0;  // focal length along x, pixels
   double fy = 525.0;  // focal length along y, pixels

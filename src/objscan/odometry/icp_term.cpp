@@ -29,9 +29,10 @@ NormalEquations accumulate_icp(const PyramidLevel& current, const IcpModel& mode
           const Eigen::Vector3f p = R * pv[x] + t;
           if (!(p.z() > 1e-6f)) continue;
           const float inv_z = 1.0f / p.z();
-          const int u = static_cast<int>(std::floor(fx * p.x() * inv_z + cx + 0.5f));
-          const int v = static_cast<int>(std::floor(fy * p.y() * inv_z + cy + 0.5f));
-          if (u < 0 || v < 0 || u >= mw || v >= mh) continue;
+          // The nearest model pixel: floor(u + 0.5), a truncation once u + 0.5 >= 0.
+          const float uf = fx * p.x() * inv_z + cx + 0.5f, vf = fy * p.y() * inv_z + cy + 0.5f;
+          if (!(uf >= 0.0f && vf >= 0.0f && uf < static_cast<float>(mw) && vf < static_cast<float>(mh))) continue;
+          const int u = static_cast<int>(uf), v = static_cast<int>(vf);
           const Eigen::Vector3f& q = (*model.vertex)(u, v);
           const Eigen::Vector3f& nq = (*model.normal)(u, v);
           if (q.z() <= 0.0f || nq.squaredNorm() < 0.5f) continue;

@@ -59,6 +59,8 @@ namespace {
 // Per pixel: where it lands in the colour image (clamped to the interior),
 // as the top-left texel and the bilinear fractions; sample(x, y, x0, y0, ax,
 // ay) writes the output pixel. Float maths: the rounding is far below a pixel.
+// The coordinates of runs of kRun pixels first (a fixed trip count: the loop
+// vectorises at -O2), then their samples.
 template <typename Sample>
 void resample_rows(const ImageF& depth_m, int w, int h, const PinholeCamera& cam, const ColorRegistration& r,
                    Sample&& sample) {
@@ -67,14 +69,23 @@ void resample_rows(const ImageF& depth_m, int w, int h, const PinholeCamera& cam
           cam.height);
   const detail::ColorProjection p = detail::color_projection(cam, r);
   const float umax = float(w - 1) - 1e-3f, vmax = float(h - 1) - 1e-3f;
+  constexpr int kRun = 16;
   parallel_rows(h, [&](int y) {
     const float* d = depth_m.row(y);
-    for (int x = 0; x < w; ++x) {
-      const Eigen::Vector2f c = detail::color_coordinate(float(x), float(y), d[x], p);
-      const float u = std::clamp(c.x(), 0.0f, umax), v = std::clamp(c.y(), 0.0f, vmax);
-      const int x0 = int(u), y0 = int(v);
-      sample(x, y, x0, y0, u - float(x0), v - float(y0));
-    }
+    const auto run = [&](int x0, int n) {  // pixels [x0, x0 + n), n <= kRun
+      float u[kRun], v[kRun];
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector2f c = detail::color_coordinate(float(x0 + k), float(y), d[x0 + k], p);
+        u[k] = std::clamp(c.x(), 0.0f, umax);
+        v[k] = std::clamp(c.y(), 0.0f, vmax);
+      }
+      for (int k = 0; k < n; ++k) {
+        const int tx = int(u[k]), ty = int(v[k]);
+        sample(x0 + k, y, tx, ty, u[k] - float(tx), v[k] - float(ty));
+      }
+    };
+    if (w < kRun) return run(0, w);
+    for (int x = 0; x < w; x += kRun) run(std::min(x, w - kRun), kRun);  // the last run may overlap (same values)
   });
 }
 

@@ -62,12 +62,15 @@ inline ColorProjection color_projection(const PinholeCamera& d, const ColorRegis
 }
 
 // Where depth pixel (x, y) with depth z (0 = none: the ray's point at
-// infinity) lands in the colour image.
+// infinity) lands in the colour image. Selects, no branch, so that a loop of
+// it vectorises (the two cases compute what they would alone).
 inline Eigen::Vector2f color_coordinate(float x, float y, float z, const ColorProjection& p) {
   const float xn = (x - p.dcx) * p.ifx, yn = (y - p.dcy) * p.ify, pz = z + p.tz;
-  if (!(z > 0.0f) || !(pz > 1e-6f)) return {p.fx * xn + p.cx, p.fy * yn + p.cy};
-  const float iz = 1.0f / pz;
-  return {p.fx * (xn * z + p.tx) * iz + p.cx, p.fy * (yn * z + p.ty) * iz + p.cy};
+  const bool seen = z > 0.0f && pz > 1e-6f;
+  const float iz = 1.0f / (seen ? pz : 1.0f);
+  const float u_seen = p.fx * (xn * z + p.tx) * iz + p.cx, v_seen = p.fy * (yn * z + p.ty) * iz + p.cy;
+  const float u_inf = p.fx * xn + p.cx, v_inf = p.fy * yn + p.cy;
+  return {seen ? u_seen : u_inf, seen ? v_seen : v_inf};
 }
 
 // Bilinear interpolation of an RGB8 image at fractions (wx, wy) / 256 of the

@@ -49,7 +49,7 @@ class KeyLister {
 };
 
 // The block holding the voxel nearest to p (p in voxel units).
-inline int block_of(float p_vox) { return static_cast<int>(std::floor((p_vox + 0.5f) * 0.125f)); }
+inline int block_of(float p_vox) { return floor_to_int((p_vox + 0.5f) * 0.125f); }
 
 // Lists the blocks of the cube of half-size h_vox (voxels) around p_vox.
 inline void add_cube(const Eigen::Vector3f& p_vox, float h_vox, KeyLister& keys) {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "objscan/core/camera.h"
 #include "objscan/tsdf/block_hash.h"
 #include "objscan/tsdf/block_pool.h"
 #include "objscan/tsdf/voxel_math.h"
@@ -85,11 +86,8 @@ class VoxelReader {
     return true;
   }
 
-  // floor(v) for |v| < 2^31 (cheaper than std::floor without SSE4.1).
-  static int floor_int(float v) {
-    const int i = static_cast<int>(v);
-    return i - (v < static_cast<float>(i));
-  }
+  // floor(v) for |v| < 2^31 (core/camera.h).
+  static int floor_int(float v) { return floor_to_int(v); }
 
  private:
   // The tsdf of the cell's 8 corners: one block and fixed offsets in the

@@ -13,27 +13,44 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 }  // namespace
 
+namespace {
+
+// Output pixel x of downsample_depth from its 2x2 block in rows r0, r1.
+inline float depth_of_block(const float* r0, const float* r1, int x, float ratio, float lo, float hi) {
+  // Out of [lo, hi] (NaN too) -> +inf, so the nearest valid sample is the minimum.
+  float d[4] = {r0[2 * x], r0[2 * x + 1], r1[2 * x], r1[2 * x + 1]};
+  for (float& di : d) di = (di >= lo && di <= hi) ? di : kInf;
+  const float nearest = std::min(std::min(d[0], d[1]), std::min(d[2], d[3]));
+  const float limit = nearest * (1.0f + ratio);
+  float sum = 0.0f, n = 0.0f;
+  for (float di : d) {
+    const bool use = di <= limit && di < kInf;
+    sum += use ? di : 0.0f;
+    n += use ? 1.0f : 0.0f;
+  }
+  return n > 0.0f ? sum / (n > 0.0f ? n : 1.0f) : 0.0f;
+}
+
+}  // namespace
+
 void downsample_depth(const ImageF& fine, double discontinuity_ratio, ImageF& out, float lo, float hi) {
   const int w = fine.width() / 2, h = fine.height() / 2;
   out.resize(w, h);
   const float ratio = static_cast<float>(discontinuity_ratio);
+  // Runs of kRun outputs: a fixed trip count, so the loop vectorises at -O2
+  // (the last run may overlap the one before; it writes the same values).
+  constexpr int kRun = 8;
   parallel_rows(h, [&](int y) {
     const float* r0 = fine.row(2 * y);
     const float* r1 = fine.row(2 * y + 1);
     float* o = out.row(y);
-    for (int x = 0; x < w; ++x) {
-      // Out of [lo, hi] (NaN too) -> +inf, so the nearest valid sample is the minimum.
-      float d[4] = {r0[2 * x], r0[2 * x + 1], r1[2 * x], r1[2 * x + 1]};
-      for (float& di : d) di = (di >= lo && di <= hi) ? di : kInf;
-      const float nearest = std::min(std::min(d[0], d[1]), std::min(d[2], d[3]));
-      const float limit = nearest * (1.0f + ratio);
-      float sum = 0.0f, n = 0.0f;
-      for (float di : d) {
-        const bool use = di <= limit && di < kInf;
-        sum += use ? di : 0.0f;
-        n += use ? 1.0f : 0.0f;
-      }
-      o[x] = n > 0.0f ? sum / n : 0.0f;
+    if (w < kRun) {
+      for (int x = 0; x < w; ++x) o[x] = depth_of_block(r0, r1, x, ratio, lo, hi);
+      return;
+    }
+    for (int x0 = 0; x0 < w; x0 += kRun) {
+      const int x = std::min(x0, w - kRun);
+      for (int k = 0; k < kRun; ++k) o[x + k] = depth_of_block(r0, r1, x + k, ratio, lo, hi);
     }
   });
 }

@@ -79,7 +79,9 @@ void run(benchmark::State& state, const fs::path& scan, bool register_color = fa
   ReconstructResult r;
   Trajectory gt;
   for (auto _ : state) {
-    auto src = io::open_frame_source(scan);
+    io::SourceOptions so;
+    so.compute_intensity = false;  // as objscan reconstruct: preprocessing makes it
+    auto src = io::open_frame_source(scan, so);
     r = reconstruct(*src, o, out);
     state.SetIterationTime(r.loop_s);
     state.PauseTiming();

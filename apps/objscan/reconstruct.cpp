@@ -116,6 +116,9 @@ void run(const ReconstructArgs& a) {
   io::SourceOptions so;
   so.format = io::parse_source_format(a.format);
   if (!a.intrinsics.empty()) so.intrinsics_file = a.intrinsics;
+  // Preprocessing makes the intensity from the colour (once registered,
+  // where the sensor needs it): the reader need not.
+  so.compute_intensity = false;
   // Bad options are reported before the scan is read.
   if (a.pipeline == "hifi")
     make_hifi_options(a, true).check();

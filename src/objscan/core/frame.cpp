@@ -12,8 +12,9 @@ void to_intensity(const ImageRgb8& color, ImageF& out) {
   parallel_rows(color.height(), [&](int y) {
     const Rgb8* in = color.row(y);
     float* o = out.row(y);
-    for (int x = 0; x < color.width(); ++x)
+    for_each_in_runs<16>(color.width(), [&](int x) {
       o[x] = (0.299f * in[x].r + 0.587f * in[x].g + 0.114f * in[x].b) * kScale;
+    });
   }, 32);
 }
 

@@ -33,7 +33,7 @@ void depth_raw_to_m(const ImageU16& raw, const DepthDecoding& decoding, ImageF& 
   for (int y = 0; y < raw.height(); ++y) {
     const std::uint16_t* in = raw.row(y);
     float* out = depth_m.row(y);
-    for (int x = 0; x < raw.width(); ++x) out[x] = static_cast<float>(in[x]) * inv_scale;
+    for_each_in_runs<16>(raw.width(), [&](int x) { out[x] = static_cast<float>(in[x]) * inv_scale; });
     for (int k = 0; k < n_extra; ++k)
       for (int x = 0; x < raw.width(); ++x)
         if (in[x] == extra[k]) out[x] = 0.0f;

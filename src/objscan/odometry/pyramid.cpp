@@ -11,9 +11,6 @@ namespace objscan::odometry {
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
-}  // namespace
-
-namespace {
 
 // Output pixel x of downsample_depth from its 2x2 block in rows r0, r1.
 inline float depth_of_block(const float* r0, const float* r1, int x, float ratio, float lo, float hi) {
@@ -37,21 +34,11 @@ void downsample_depth(const ImageF& fine, double discontinuity_ratio, ImageF& ou
   const int w = fine.width() / 2, h = fine.height() / 2;
   out.resize(w, h);
   const float ratio = static_cast<float>(discontinuity_ratio);
-  // Runs of kRun outputs: a fixed trip count, so the loop vectorises at -O2
-  // (the last run may overlap the one before; it writes the same values).
-  constexpr int kRun = 8;
   parallel_rows(h, [&](int y) {
     const float* r0 = fine.row(2 * y);
     const float* r1 = fine.row(2 * y + 1);
     float* o = out.row(y);
-    if (w < kRun) {
-      for (int x = 0; x < w; ++x) o[x] = depth_of_block(r0, r1, x, ratio, lo, hi);
-      return;
-    }
-    for (int x0 = 0; x0 < w; x0 += kRun) {
-      const int x = std::min(x0, w - kRun);
-      for (int k = 0; k < kRun; ++k) o[x + k] = depth_of_block(r0, r1, x + k, ratio, lo, hi);
-    }
+    for_each_in_runs<8>(w, [&](int x) { o[x] = depth_of_block(r0, r1, x, ratio, lo, hi); });
   });
 }
 

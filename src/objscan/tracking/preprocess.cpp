@@ -101,7 +101,7 @@ void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const Preproce
   parallel_rows(h, [&](int y) {
     const float* d = in.depth_m.row(y);
     float* o = out.depth_m.row(y);
-    for (int x = 0; x < w; ++x) o[x] = detail::gate_depth(d[x], dmin, dmax);
+    for_each_in_runs<16>(w, [&](int x) { o[x] = detail::gate_depth(d[x], dmin, dmax); });
   });
   if (options.bilateral)
     bilateral_filter(out.depth_m, options, out.depth_filtered_m);

@@ -4,11 +4,13 @@
 #include <limits>
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "objscan/core/error.h"
 #include "objscan/tracking/preprocess.h"
+#include "objscan/tracking/preprocess_kernel.h"
 
 namespace objscan::tracking {
 namespace {
@@ -149,6 +151,35 @@ TEST(Preprocess, BilateralFilterMatchesReferenceImplementation) {
       }
     EXPECT_GT(valid, w * h / 2);
   }
+}
+
+// Bit for bit, every pixel equals the per-pixel path (bilateral_pixel, the
+// border's): the interior's vectorised runs (SSE2 or AVX2, whichever this
+// CPU runs) add the same products in the same order.
+TEST(Preprocess, BilateralInteriorEqualsThePerPixelPathExactly) {
+  const int w = 640, h = 480, r = 2;
+  const RgbdFrame f = random_depth_frame(w, h, 11u);
+  const PreprocessOptions o;
+  PreprocessedFrame out;
+  preprocess(f, o, out);
+  std::vector<float> space_w;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      space_w.push_back(static_cast<float>(std::exp(-(dx * dx + dy * dy) / (o.sigma_space_px * o.sigma_space_px))));
+  const float s0 = static_cast<float>(o.sigma_range_m);
+  int valid = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float c = out.depth_m(x, y);
+      const float expected = detail::bilateral_pixel(c, x, w, r, space_w.data(), detail::inv_sigma_range2(c, s0),
+                                                     [&](int dy) {
+                                                       const int yy = y + dy;
+                                                       return yy < 0 || yy >= h ? nullptr : out.depth_m.row(yy) + x;
+                                                     });
+      ASSERT_EQ(out.depth_filtered_m(x, y), expected) << x << "," << y;
+      valid += expected > 0.0f;
+    }
+  EXPECT_GT(valid, w * h / 2);
 }
 
 TEST(Preprocess, OptionsAreChecked) {

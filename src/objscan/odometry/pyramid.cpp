@@ -25,7 +25,7 @@ inline float depth_of_block(const float* r0, const float* r1, int x, float ratio
     sum += use ? di : 0.0f;
     n += use ? 1.0f : 0.0f;
   }
-  return n > 0.0f ? sum / (n > 0.0f ? n : 1.0f) : 0.0f;
+  return n > 0.0f ? sum / n : 0.0f;
 }
 
 }  // namespace

@@ -15,13 +15,6 @@ namespace {
 
 using math::valid_step;
 
-// True if a 4-neighbour is farther by more than sdf_trunc (the pixel is on
-// the near side of a depth edge: a foreground contour).
-inline bool is_contour(float d0, float dl, float dr, float du, float dd, float trunc) {
-  const float d = d0 + trunc;
-  return dl > d || dr > d || du > d || dd > d;
-}
-
 // The plane through P = d (a, b, 1) with a packed normal: e from the
 // quantised normal the kernels will use, so that the plane passes exactly
 // through P (an error in m then scales with |p - P|, not |p|).
@@ -48,7 +41,7 @@ void prep_pixel(const PrepRow& r, int x) {
   r.out[x] = PixelPlane{d0, projective};
   const float dl = x > 0 ? r.row[x - 1] : 0.0f, dr = x + 1 < r.width ? r.row[x + 1] : 0.0f;
   const float du = r.up ? r.up[x] : 0.0f, dd = r.down ? r.down[x] : 0.0f;
-  if (o.flag_contours && is_contour(d0, dl, dr, du, dd, o.sdf_trunc_m)) {
+  if (o.flag_contours && math::is_contour(d0, dl, dr, du, dd, o.sdf_trunc_m)) {
     float& t = r.tile_min[x / kContourTilePx];
     t = std::min(t, d0);
   }

@@ -1,8 +1,8 @@
 // PixelPrep's row loop with AVX2, 8 pixels at once (pixel_prep_kernel.h):
-// the same decisions as prep_pixel (pixel_prep.cpp) made with lane masks, and
-// the same maths (voxel_math.h's pixel_normal and plane_offset on F8), so the
-// planes are bit-identical. Compiled with -mavx2 -mfma -ffp-contract=off;
-// only called after cpu_has_avx2().
+// the same decisions as prep_pixel (pixel_prep.cpp) made with lane masks,
+// and the same maths (voxel_math.h's is_contour, pixel_normal and
+// plane_offset on F8), so the planes are bit-identical. Compiled with
+// -mavx2 -mfma -ffp-contract=off; only called after cpu_has_avx2().
 #include <immintrin.h>
 
 #include <algorithm>
@@ -77,8 +77,7 @@ void prep_span_avx2(const PrepRow& r, int x0, int x1) {
     const F8 du = r.up ? load(r.up + x) : zero, dd = r.down ? load(r.down + x) : zero;
     const M8 valid = d0 >= F8(o.depth_min_m) && d0 <= F8(o.depth_max_m);
     if (o.flag_contours) {
-      const F8 d = d0 + F8(o.sdf_trunc_m);
-      const M8 contour = valid && (dl > d || dr > d || du > d || dd > d);
+      const M8 contour = valid && math::is_contour(d0, dl, dr, du, dd, F8(o.sdf_trunc_m));
       lower_tile_min(r.tile_min + x / kContourTilePx, select(contour, d0, inf));
     }
     F8 e = d0;

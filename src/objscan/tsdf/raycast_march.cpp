@@ -98,7 +98,7 @@ float refine(VoxelReader& reader, const Ray& ray, float ta, float fa, float tb, 
 
 // Normal (gradient of the trilinear interpolant) and colour at the hit.
 void shade_hit(VoxelReader& reader, const Eigen::Vector3f& q, bool want_normal, bool want_color, RayHit& hit) {
-  const int x0 = VoxelReader::floor_int(q.x()), y0 = VoxelReader::floor_int(q.y()), z0 = VoxelReader::floor_int(q.z());
+  const int x0 = floor_to_int(q.x()), y0 = floor_to_int(q.y()), z0 = floor_to_int(q.z());
   float f[8];
   const VoxelBlock* blocks[8];
   int index[8];
@@ -175,8 +175,8 @@ bool skip_gaps(March& m) {
 // A coarse step (nearest voxel); true when the ray enters fine mode at march.t.
 bool coarse_step(const RayParams& p, VoxelReader& reader, const Ray& ray, March& m) {
   const Eigen::Vector3f q = ray.at(m.t);
-  const int gx = VoxelReader::floor_int(q.x() + 0.5f), gy = VoxelReader::floor_int(q.y() + 0.5f),
-            gz = VoxelReader::floor_int(q.z() + 0.5f);
+  const int gx = floor_to_int(q.x() + 0.5f), gy = floor_to_int(q.y() + 0.5f),
+            gz = floor_to_int(q.z() + 0.5f);
   int i;
   const VoxelBlock* b = reader.block_of_voxel(gx, gy, gz, i);
   if (b == nullptr || reader.min_tsdf() >= p.free_block_min) {  // nothing or free space only: skip it

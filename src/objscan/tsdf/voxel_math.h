@@ -65,6 +65,14 @@ inline auto valid_step(T d, T d0) {
   return d > T(0.0f) && abs_of(d - d0) <= T(kMaxJumpFraction) * d0;
 }
 
+// A pixel at depth d0 is on a foreground contour (the near side of a depth
+// edge) if a 4-neighbour (dl, dr, du, dd) is farther by more than trunc.
+template <class T>
+inline auto is_contour(T d0, T dl, T dr, T du, T dd, T trunc) {
+  const T d = d0 + trunc;
+  return dl > d || dr > d || du > d || dd > d;
+}
+
 // The unit normal m (toward the camera) of the surface at a pixel of depth d0
 // and normalised image coordinates (a0, b0), from its neighbours' depths left
 // and right (dl, dr) and above and below (du, dd), pixels ifx / ify apart in

@@ -78,7 +78,7 @@ class VoxelReader {
 
   // Trilinear tsdf at p (in voxel units: global voxel i has its centre at i).
   bool trilinear(const Eigen::Vector3f& p, float& out) {
-    const int x0 = floor_int(p.x()), y0 = floor_int(p.y()), z0 = floor_int(p.z());
+    const int x0 = floor_to_int(p.x()), y0 = floor_to_int(p.y()), z0 = floor_to_int(p.z());
     float f[8];
     if (!load_cell(x0, y0, z0, f)) return false;
     out = math::trilinear(f, p.x() - static_cast<float>(x0), p.y() - static_cast<float>(y0),
@@ -86,8 +86,6 @@ class VoxelReader {
     return true;
   }
 
-  // floor(v) for |v| < 2^31 (core/camera.h).
-  static int floor_int(float v) { return floor_to_int(v); }
 
  private:
   // The tsdf of the cell's 8 corners: one block and fixed offsets in the

@@ -144,10 +144,8 @@ TEST(Integrate, Avx2KernelMatchesTheScalarKernel) {
   const RgbdFrame frame = scene.render(cam, poses[1]);
   const TsdfOptions o;
   detail::PixelPrep prep;
-  prep.compute(frame.depth_m, cam, {true, true, static_cast<float>(o.sdf_trunc_m), 0.1f, 3.0f});
-  std::vector<std::uint32_t> rgbx;
-  detail::pack_rgbx(frame.color, rgbx);
-  const detail::IntegrateParams p = detail::make_integrate_params(o, cam, poses[1], prep, rgbx);
+  prep.compute(frame.depth_m, frame.color, cam, {true, true, static_cast<float>(o.sdf_trunc_m), 0.1f, 3.0f});
+  const detail::IntegrateParams p = detail::make_integrate_params(o, cam, poses[1], prep, true);
   int updated = 0;
   for (std::int32_t b = 0; b < static_cast<std::int32_t>(v.num_blocks()); ++b) {
     VoxelBlock a = v.pool().block(b), s = v.pool().block(b);

@@ -23,7 +23,7 @@ TEST(PixelPrep, PlanesOfATiltedPlaneAreThatPlane) {
   const Pose pose = testing::look_at(Eigen::Vector3d(0.3, -0.8, 0.9), Eigen::Vector3d(0, 0, 0));
   const RgbdFrame f = floor.render(cam, pose);
   detail::PixelPrep prep;
-  prep.compute(f.depth_m, cam, {true, false, 0.04f, 0.1f, 3.0f});
+  prep.compute(f.depth_m, f.color, cam, {true, false, 0.04f, 0.1f, 3.0f});
   // The plane in the camera frame: n_c . p + e_c = 0 with n_c toward the camera.
   const Eigen::Vector3d n_c = pose.linear().transpose() * Eigen::Vector3d::UnitZ();
   const double e_c = -n_c.dot(pose.inverse() * Eigen::Vector3d::Zero());
@@ -33,6 +33,8 @@ TEST(PixelPrep, PlanesOfATiltedPlaneAreThatPlane) {
     for (int x = 1; x + 1 < cam.width; ++x) {
       if (f.depth_m(x, y) <= 0 || f.depth_m(x, y) > 3.0f) continue;
       const detail::PixelPlane& p = prep.planes()[static_cast<std::size_t>(y) * cam.width + x];
+      const Rgb8 c = f.color(x, y);  // the colour rides along, 0x00BBGGRR
+      ASSERT_EQ(p.rgbx, c.r | (std::uint32_t{c.g} << 8) | (std::uint32_t{c.b} << 16)) << x << ", " << y;
       const Eigen::Vector3d m(math::unpack_normal(p.normal, 0), math::unpack_normal(p.normal, 1),
                               math::unpack_normal(p.normal, 2));
       worst_n = std::max(worst_n, (m - n_c).norm());
@@ -84,9 +86,9 @@ TEST(PixelPrep, Avx2PathMatchesThePortableLoopBitForBit) {
       for (const bool contours : {true, false}) {
         detail::PixelPrepOptions o{point_to_plane, contours, 0.04f, 0.1f, 3.0f};
         detail::PixelPrep fast, portable;
-        fast.compute(depth, c, o);
+        fast.compute(depth, ImageRgb8(), c, o);
         o.use_avx2 = false;
-        portable.compute(depth, c, o);
+        portable.compute(depth, ImageRgb8(), c, o);
         ASSERT_EQ(fast.planes().size(), portable.planes().size());
         for (std::size_t i = 0; i < fast.planes().size(); ++i) {
           const detail::PixelPlane &a = fast.planes()[i], &b = portable.planes()[i];

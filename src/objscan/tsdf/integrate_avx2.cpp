@@ -79,7 +79,8 @@ struct RowState {
   __m256 mask;     // lanes still to update
   __m256i pixel;   // their pixels
   __m256 e_raw;    // the pixels' plane offsets (negated near contours, NaN: no depth)
-  __m256i normal;  // and packed normals
+  __m256i normal;  // their packed normals
+  __m256i rgbx;    // and colours
 };
 
 // Projects the row's voxels; false if none lands in the image.
@@ -98,51 +99,34 @@ inline bool project(const IntegrateParams& p, const Row& row, RowState& s) {
   return true;
 }
 
-// Masked gathers written as one scalar load per lane: on the AMD Zen 4 this
-// was measured on, vpgatherdq / vpgatherdd made the whole kernel ~15% slower
-// than these loads (bench_tsdf BM_Integrate). Lanes out of the mask read
-// element 0 (there is always one) and give 0, as a masked gather does.
-// lane_indices writes the lanes' indices (0 out of the mask) for the loads into
-// `out`, which must be 32-byte aligned.
-inline void lane_indices(__m256i index, __m256i mask, int (&out)[8]) {
-  _mm256_store_si256(reinterpret_cast<__m256i*>(out), _mm256_and_si256(index, mask));
-}
-inline __m256i load_u64x4(const long long* base, const int (&i)[8], __m256i mask, int half) {  // lanes 4 half + 0..3
-  const __m128i m = half == 0 ? _mm256_castsi256_si128(mask) : _mm256_extracti128_si256(mask, 1);
-  const int* k = i + 4 * half;
-  const __m256i v = _mm256_setr_epi64x(base[k[0]], base[k[1]], base[k[2]], base[k[3]]);
-  return _mm256_and_si256(v, _mm256_cvtepi32_epi64(m));
-}
-inline __m256i load_u32x8(const std::uint32_t* base, const int (&i)[8], __m256i mask) {
-  const __m256i v = _mm256_setr_epi32(static_cast<int>(base[i[0]]), static_cast<int>(base[i[1]]),
-                                      static_cast<int>(base[i[2]]), static_cast<int>(base[i[3]]),
-                                      static_cast<int>(base[i[4]]), static_cast<int>(base[i[5]]),
-                                      static_cast<int>(base[i[6]]), static_cast<int>(base[i[7]]));
-  return _mm256_and_si256(v, mask);
-}
-
-// The planes of the row's pixels: each PixelPlane (e, packed normal) is one
-// 64-bit element, so two 4-lane loads fetch both fields of 8 pixels, then
-// split into e and normal.
+// The planes of the row's pixels, one 16-byte PixelPlane (e, packed normal,
+// rgbx, unused) per lane, loaded two lanes to a register and transposed.
+// Scalar loads, not vpgatherdd / vpgatherdq: on the AMD Zen 4 this was
+// measured on, gathers made the whole kernel ~15% slower (bench_tsdf
+// BM_Integrate). Lanes out of the mask load pixel 0's plane (there is always
+// one); the mask keeps them out of every store.
 inline void gather_planes(const IntegrateParams& p, RowState& s) {
-  static_assert(sizeof(PixelPlane) == 8 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
-  const auto* planes = reinterpret_cast<const long long*>(p.planes);
+  static_assert(sizeof(PixelPlane) == 16 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4 &&
+                offsetof(PixelPlane, rgbx) == 8);
   alignas(32) int idx[8];
-  const __m256i mask = _mm256_castps_si256(s.mask);
-  lane_indices(s.pixel, mask, idx);
-  const __m256i lo = load_u64x4(planes, idx, mask, 0), hi = load_u64x4(planes, idx, mask, 1);
-  // Per 128-bit half, lo holds pixels (0, 1) | (2, 3) and hi (4, 5) | (6, 7);
-  // the even 32-bit words are e, the odd ones the normals: 0 1 4 5 | 2 3 6 7.
-  const __m256 e = _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(2, 0, 2, 0));
-  const __m256 n = _mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), _MM_SHUFFLE(3, 1, 3, 1));
-  constexpr int kInOrder = _MM_SHUFFLE(3, 1, 2, 0);  // 64-bit pairs (0 1)(4 5)(2 3)(6 7) -> 0 1 2 3 4 5 6 7
-  s.e_raw = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), kInOrder));
-  s.normal = _mm256_castpd_si256(_mm256_permute4x64_pd(_mm256_castps_pd(n), kInOrder));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(idx), _mm256_and_si256(s.pixel, _mm256_castps_si256(s.mask)));
+  const auto* planes = reinterpret_cast<const __m128i*>(p.planes);
+  auto pair = [&](int k) {  // lanes k | k + 4
+    const __m256i lo = _mm256_castsi128_si256(_mm_load_si128(planes + idx[k]));
+    return _mm256_castsi256_ps(_mm256_inserti128_si256(lo, _mm_load_si128(planes + idx[k + 4]), 1));
+  };
+  const __m256 a = pair(0), b = pair(1), c = pair(2), d = pair(3);
+  const __m256 ab_lo = _mm256_unpacklo_ps(a, b), cd_lo = _mm256_unpacklo_ps(c, d);  // e0 e1 n0 n1, e2 e3 n2 n3
+  const __m256 ab_hi = _mm256_unpackhi_ps(a, b), cd_hi = _mm256_unpackhi_ps(c, d);  // c0 c1 x x, c2 c3 x x
+  s.e_raw = _mm256_shuffle_ps(ab_lo, cd_lo, _MM_SHUFFLE(1, 0, 1, 0));
+  s.normal = _mm256_castps_si256(_mm256_shuffle_ps(ab_lo, cd_lo, _MM_SHUFFLE(3, 2, 3, 2)));
+  s.rgbx = _mm256_castps_si256(_mm256_shuffle_ps(ab_hi, cd_hi, _MM_SHUFFLE(1, 0, 1, 0)));
   s.mask = _mm256_and_ps(s.mask, _mm256_cmp_ps(s.e_raw, s.e_raw, _CMP_ORD_Q));  // NaN: no depth
 }
 
 // Fuses the row's voxels (starting at voxel index i) with their planes.
-inline void fuse_row(const IntegrateParams& p, const Row& row, RowState& s, VoxelBlock& b, int i) {
+// always_inline: GCC would call it, and then reload the row's constants.
+[[gnu::always_inline]] inline void fuse_row(const IntegrateParams& p, const Row& row, RowState& s, VoxelBlock& b, int i) {
   const F8 e = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), s.e_raw);
   const F8 sdf = math::plane_distance(unpack_normal(s.normal, 0), unpack_normal(s.normal, 1),
                                       unpack_normal(s.normal, 2), e, row.x, row.y, row.z);
@@ -157,13 +141,10 @@ inline void fuse_row(const IntegrateParams& p, const Row& row, RowState& s, Voxe
   const F8 w_new = math::accumulate_weight(w, w_obs, F8(p.max_weight));
   store_tsdf(b.tsdf + i, _mm256_blendv_ps(tsdf.v, fused.v, mask));
   _mm256_storeu_ps(b.weight + i, _mm256_blendv_ps(w.v, w_new.v, mask));
-  if (p.rgbx == nullptr) return;
-  alignas(32) int idx[8];
-  lane_indices(s.pixel, _mm256_castps_si256(mask), idx);
-  const __m256i rgbx = load_u32x8(p.rgbx, idx, _mm256_castps_si256(mask));
-  blend_channel8(b.r + i, channel(rgbx, 0), w, w_obs, inv_total, mask);
-  blend_channel8(b.g + i, channel(rgbx, 8), w, w_obs, inv_total, mask);
-  blend_channel8(b.b + i, channel(rgbx, 16), w, w_obs, inv_total, mask);
+  if (!p.color) return;
+  blend_channel8(b.r + i, channel(s.rgbx, 0), w, w_obs, inv_total, mask);
+  blend_channel8(b.g + i, channel(s.rgbx, 8), w, w_obs, inv_total, mask);
+  blend_channel8(b.b + i, channel(s.rgbx, 16), w, w_obs, inv_total, mask);
 }
 
 // Two rows of 8 voxels, stage by stage.

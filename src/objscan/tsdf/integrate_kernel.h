@@ -25,7 +25,7 @@ struct IntegrateParams {
   int width, height;                    // image size, pixels
   const PixelPlane* planes = nullptr;   // per pixel (pixel_prep.h), row-major, `stride` per row
   int stride = 0;
-  const std::uint32_t* rgbx = nullptr;  // colour as 0x00BBGGRR per pixel (same stride), or null
+  bool color = false;                   // fuse the planes' colours too
   float contour_weight = 1.0f;          // observation weight of free space seen past a contour
   // Weight drop-off behind the surface: clamp((obs + 1) dropoff_slope, dropoff_min, 1)
   // for the normalised observation obs (voxel_math.h); 0 and 1 turn it off.
@@ -33,13 +33,10 @@ struct IntegrateParams {
   float voxel_m, inv_trunc, trunc_m, depth_min_m, max_weight;
 };
 
-// The parameters for a frame: its pose and camera, its prepared pixels and
-// packed colour (empty: no colour), the volume's options.
+// The parameters for a frame: its pose and camera, its prepared pixels (and
+// whether they hold colour), the volume's options.
 IntegrateParams make_integrate_params(const TsdfOptions& options, const PinholeCamera& camera,
-                                      const Pose& world_from_camera, const PixelPrep& prep,
-                                      const std::vector<std::uint32_t>& rgbx);
-// The colour as 0x00BBGGRR words (one aligned 32-bit load per voxel in the kernels).
-void pack_rgbx(const ImageRgb8& color, std::vector<std::uint32_t>& out);
+                                      const Pose& world_from_camera, const PixelPrep& prep, bool color);
 
 // Portable scalar kernel. Returns the block's VoxelBlock::min_tsdf() after the update.
 std::int16_t integrate_block_scalar(const IntegrateParams& p, const int coords[3], VoxelBlock& block);

@@ -29,8 +29,8 @@ inline void integrate_voxel(const IntegrateParams& p, float X, float Y, float Z,
   const float mean = math::running_mean(tsdf_value(b.tsdf[i]), w, obs, w_obs, inv_total);
   b.tsdf[i] = quantize_tsdf(mean);
   b.weight[i] = math::accumulate_weight(w, w_obs, p.max_weight);
-  if (p.rgbx == nullptr) return;
-  const std::uint32_t c = p.rgbx[pixel];
+  if (!p.color) return;
+  const std::uint32_t c = plane.rgbx;
   b.r[i] = math::blend_channel(b.r[i], w, static_cast<std::uint8_t>(c), w_obs, inv_total);
   b.g[i] = math::blend_channel(b.g[i], w, static_cast<std::uint8_t>(c >> 8), w_obs, inv_total);
   b.b[i] = math::blend_channel(b.b[i], w, static_cast<std::uint8_t>(c >> 16), w_obs, inv_total);

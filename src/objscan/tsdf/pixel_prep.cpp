@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "objscan/core/error.h"
 #include "objscan/core/parallel.h"
 #include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/pixel_prep_kernel.h"
@@ -22,7 +23,8 @@ bool plane_through(std::uint32_t packed, float a, float b, float d, PixelPlane& 
   const float e = math::plane_offset(math::unpack_normal(packed, 0), math::unpack_normal(packed, 1),
                                      math::unpack_normal(packed, 2), a, b, d);
   if (!(e > 0.0f)) return false;
-  out = PixelPlane{e, packed};
+  out.e = e;
+  out.normal = packed;
   return true;
 }
 
@@ -69,11 +71,18 @@ int prep_span_fast(const PrepRow& r, int x0, int x1) {
   return x0;
 }
 
+// Row y's colour into its planes' rgbx words.
+void copy_colors(const ImageRgb8& color, int y, PixelPlane* out) {
+  const Rgb8* c = color.row(y);
+  for (int x = 0; x < color.width(); ++x)
+    out[x].rgbx = c[x].r | (static_cast<std::uint32_t>(c[x].g) << 8) | (static_cast<std::uint32_t>(c[x].b) << 16);
+}
+
 // The planes of row y, and the nearest contour depth per tile of the row
 // (tile_min must hold +inf for the tiles of this row's tile row); the
-// interior with AVX2 where the CPU has it.
-void prep_row(const ImageF& depth, const PinholeCamera& cam, const PixelPrepOptions& o, int y, PixelPlane* out,
-              float* tile_min) {
+// interior with AVX2 where the CPU has it. Then the row's colour.
+void prep_row(const ImageF& depth, const ImageRgb8& color, const PinholeCamera& cam, const PixelPrepOptions& o,
+              int y, PixelPlane* out, float* tile_min) {
   const int w = depth.width(), h = depth.height();
   PrepRow r;
   r.row = depth.row(y);
@@ -95,6 +104,7 @@ void prep_row(const ImageF& depth, const PinholeCamera& cam, const PixelPrepOpti
   const int v0 = std::min(kLanes, w), v1 = std::max(v0, (w - 1) / kLanes * kLanes);
   for (int x = 0; x < v0; ++x) prep_pixel(r, x);
   for (int x = prep_span_fast(r, v0, v1); x < w; ++x) prep_pixel(r, x);
+  if (!color.empty()) copy_colors(color, y, out);
 }
 
 }  // namespace
@@ -111,7 +121,11 @@ void PixelPrep::dilate_tiles(int tx, int ty) {
     }
 }
 
-void PixelPrep::compute(const ImageF& depth, const PinholeCamera& cam, const PixelPrepOptions& o) {
+void PixelPrep::compute(const ImageF& depth, const ImageRgb8& color, const PinholeCamera& cam,
+                        const PixelPrepOptions& o) {
+  require(color.empty() || (color.width() == depth.width() && color.height() == depth.height()),
+          "tsdf: colour image is {}x{} but the depth image is {}x{}", color.width(), color.height(), depth.width(),
+          depth.height());
   planes_.resize(depth.size());
   const int tx = (depth.width() + kContourTilePx - 1) / kContourTilePx;
   const int ty = (depth.height() + kContourTilePx - 1) / kContourTilePx;
@@ -120,7 +134,8 @@ void PixelPrep::compute(const ImageF& depth, const PinholeCamera& cam, const Pix
   parallel_for(0, ty, [&](std::ptrdiff_t t) {
     const int y1 = std::min(static_cast<int>(t + 1) * kContourTilePx, depth.height());
     for (int y = static_cast<int>(t) * kContourTilePx; y < y1; ++y)
-      prep_row(depth, cam, o, y, planes_.data() + static_cast<std::size_t>(y) * depth.width(), tile_min_.data() + t * tx);
+      prep_row(depth, color, cam, o, y, planes_.data() + static_cast<std::size_t>(y) * depth.width(),
+               tile_min_.data() + t * tx);
   }, 4);
   if (!o.flag_contours) return;
   dilate_tiles(tx, ty);

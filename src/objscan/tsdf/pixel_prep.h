@@ -14,6 +14,9 @@
 // A pixel within a tile of a foreground contour (a pixel nearer by more than
 // sdf_trunc) stores e negated: its ray grazes the contour, so its free-space
 // updates get a low weight. Depth outside [depth_min, depth_max] stores e = NaN.
+//
+// The pixel's colour rides along, so that the integration kernel fetches all
+// it needs of a pixel with one 16-byte load.
 #pragma once
 
 #include <cstdint>
@@ -26,9 +29,11 @@ namespace objscan::tsdf::detail {
 
 inline constexpr int kContourTilePx = 4;  // contours reach one tile of this size around them
 
-struct PixelPlane {
-  float e;              // plane offset, metres (negated near a contour; NaN: no depth)
-  std::uint32_t normal; // m, packed by math::pack_normal
+struct alignas(16) PixelPlane {
+  float e;                 // plane offset, metres (negated near a contour; NaN: no depth)
+  std::uint32_t normal;    // m, packed by math::pack_normal
+  std::uint32_t rgbx = 0;  // colour as 0x00BBGGRR (0 without a colour image)
+  std::uint32_t unused = 0;
 };
 
 struct PixelPrepOptions {
@@ -42,8 +47,10 @@ struct PixelPrepOptions {
 
 class PixelPrep {
  public:
-  // Fills planes() (one per pixel, row-major, depth's stride); reuses buffers.
-  void compute(const ImageF& depth_m, const PinholeCamera& camera, const PixelPrepOptions& options);
+  // Fills planes() (one per pixel, row-major, depth's stride) from the depth
+  // and the colour (empty: rgbx = 0; else the depth's size); reuses buffers.
+  void compute(const ImageF& depth_m, const ImageRgb8& color, const PinholeCamera& camera,
+               const PixelPrepOptions& options);
   const std::vector<PixelPlane>& planes() const { return planes_; }
   std::size_t memory_bytes() const {
     return planes_.capacity() * sizeof(PixelPlane) + (tile_min_.capacity() + dilated_.capacity()) * sizeof(float);

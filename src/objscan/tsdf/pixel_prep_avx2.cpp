@@ -29,22 +29,30 @@ inline M8 differ(__m256i a, __m256i b) { return !M8{_mm256_castsi256_ps(_mm256_c
 inline __m256i even_lanes(__m256i v) { return _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 2, 0, 0)); }
 inline F8 even_lanes(F8 v) { return _mm256_shuffle_ps(v.v, v.v, _MM_SHUFFLE(2, 2, 0, 0)); }
 
-// The packed normals of 8 consecutive planes.
-inline __m256i load_normals(const PixelPlane* p) {
-  static_assert(sizeof(PixelPlane) == 8 && offsetof(PixelPlane, normal) == 4);
-  const __m256 lo = _mm256_loadu_ps(reinterpret_cast<const float*>(p));      // pixels 0-3
-  const __m256 hi = _mm256_loadu_ps(reinterpret_cast<const float*>(p + 4));  // pixels 4-7
-  // The odd words, per 128-bit half: 0 1 4 5 | 2 3 6 7, then in order.
-  const __m256 n = _mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
-  return _mm256_castpd_si256(_mm256_permute4x64_pd(_mm256_castps_pd(n), _MM_SHUFFLE(3, 1, 2, 0)));
+// The packed normals of the even ones of 8 consecutive planes, each twice
+// (as even_lanes of all 8): one plane per 128-bit half of a 256-bit load.
+inline __m256i load_even_normals(const PixelPlane* p) {
+  static_assert(sizeof(PixelPlane) == 16 && offsetof(PixelPlane, normal) == 4);
+  auto pair = [p](int i) { return _mm256_loadu_ps(reinterpret_cast<const float*>(p + i)); };  // planes i, i + 1
+  constexpr int kNormal = _MM_SHUFFLE(1, 1, 1, 1);
+  const __m256 n02 = _mm256_shuffle_ps(pair(0), pair(2), kNormal);  // n0 n0 n2 n2 | n1 n1 n3 n3
+  const __m256 n46 = _mm256_shuffle_ps(pair(4), pair(6), kNormal);  // n4 n4 n6 n6 | n5 n5 n7 n7
+  return _mm256_castps_si256(_mm256_permute2f128_ps(n02, n46, 0x20));
 }
 
-// Stores 8 planes (e, normal).
+// Stores 8 planes (e, normal; rgbx and unused 0).
 inline void store_planes(PixelPlane* p, F8 e, __m256i n) {
-  const __m256i lo = _mm256_unpacklo_epi32(_mm256_castps_si256(e.v), n);  // pixels 0 1 | 4 5
-  const __m256i hi = _mm256_unpackhi_epi32(_mm256_castps_si256(e.v), n);  // pixels 2 3 | 6 7
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_permute2x128_si256(lo, hi, 0x20));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p + 4), _mm256_permute2x128_si256(lo, hi, 0x31));
+  static_assert(sizeof(PixelPlane) == 16 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i lo = _mm256_unpacklo_epi32(_mm256_castps_si256(e.v), n);  // e n of pixels 0 1 | 4 5
+  const __m256i hi = _mm256_unpackhi_epi32(_mm256_castps_si256(e.v), n);  // 2 3 | 6 7
+  const __m256i p04 = _mm256_unpacklo_epi64(lo, zero), p15 = _mm256_unpackhi_epi64(lo, zero);
+  const __m256i p26 = _mm256_unpacklo_epi64(hi, zero), p37 = _mm256_unpackhi_epi64(hi, zero);
+  auto* out = reinterpret_cast<__m256i*>(p);
+  _mm256_storeu_si256(out + 0, _mm256_permute2x128_si256(p04, p15, 0x20));
+  _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(p26, p37, 0x20));
+  _mm256_storeu_si256(out + 2, _mm256_permute2x128_si256(p04, p15, 0x31));
+  _mm256_storeu_si256(out + 3, _mm256_permute2x128_si256(p26, p37, 0x31));
 }
 
 // tile_min[0] and [1] lowered to the smallest contour depth of lanes 0-3 and 4-7.
@@ -92,7 +100,7 @@ void prep_span_avx2(const PrepRow& r, int x0, int x1) {
       e = select(own_ok, own_e, d0);
       n = select(own_ok, own, projective);
       // The 2x2's shared normal: this row's even lanes, or the row above's planes.
-      const __m256i ref = even_row ? even_lanes(n) : even_lanes(load_normals(r.ref_out + x));
+      const __m256i ref = even_row ? even_lanes(n) : load_even_normals(r.ref_out + x);
       const F8 ref_d = even_lanes(load(r.ref_row + x));
       const F8 ref_e = offsets(ref, a0, b0, d0);
       const M8 use_ref = !is_ref && differ(ref, projective) && math::valid_step(ref_d, d0) && ref_e > zero;

@@ -31,19 +31,9 @@ constexpr float kMinDropoffWeight = 0.01f;  // weight of an observation sdf_trun
 
 }  // namespace
 
-void detail::pack_rgbx(const ImageRgb8& color, std::vector<std::uint32_t>& out) {
-  out.resize(color.size());
-  parallel_rows(color.height(), [&](int y) {
-    const Rgb8* in = color.row(y);
-    std::uint32_t* o = out.data() + static_cast<std::size_t>(y) * color.width();
-    for (int x = 0; x < color.width(); ++x)
-      o[x] = in[x].r | (static_cast<std::uint32_t>(in[x].g) << 8) | (static_cast<std::uint32_t>(in[x].b) << 16);
-  }, 32);
-}
-
 detail::IntegrateParams detail::make_integrate_params(const TsdfOptions& o, const PinholeCamera& cam,
                                                       const Pose& world_from_camera, const PixelPrep& prep,
-                                                      const std::vector<std::uint32_t>& rgbx) {
+                                                      bool color) {
   detail::IntegrateParams p;
   const Pose camera_from_world = world_from_camera.inverse();
   for (int r = 0; r < 3; ++r) {
@@ -55,7 +45,7 @@ detail::IntegrateParams detail::make_integrate_params(const TsdfOptions& o, cons
   p.height = cam.height;
   p.planes = prep.planes().data();
   p.stride = cam.width;
-  p.rgbx = rgbx.empty() ? nullptr : rgbx.data();
+  p.color = color;
   p.contour_weight = o.contour_free_space_weight;
   // 1 at one voxel behind the surface (obs = -voxel / trunc), 0 at obs = -1.
   p.dropoff_slope = o.weight_dropoff ? static_cast<float>(1.0 / (1.0 - o.voxel_size_m / o.sdf_trunc_m)) : 0.0f;
@@ -83,14 +73,12 @@ IntegrateStats TsdfVolume::integrate(const RgbdFrame& frame, const PinholeCamera
   stats.allocate_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  if (!frame.color.empty()) detail::pack_rgbx(frame.color, color_rgbx_);
-  else color_rgbx_.clear();
-  pixel_prep_.compute(frame.depth_m, camera,
+  pixel_prep_.compute(frame.depth_m, frame.color, camera,
                       {options_.point_to_plane, options_.contour_free_space_weight < 1.0f,
                        static_cast<float>(options_.sdf_trunc_m), static_cast<float>(options_.depth_min_m),
                        static_cast<float>(options_.depth_max_m)});
   const detail::IntegrateParams params =
-      detail::make_integrate_params(options_, camera, world_from_camera, pixel_prep_, color_rgbx_);
+      detail::make_integrate_params(options_, camera, world_from_camera, pixel_prep_, !frame.color.empty());
   stats.prepare_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   const bool simd = detail::cpu_has_avx2();
@@ -127,7 +115,7 @@ std::optional<float> TsdfVolume::sdf_at(const Eigen::Vector3f& p_in_world) const
 
 std::size_t TsdfVolume::memory_bytes() const {
   std::size_t work = new_keys_.capacity() * 8 + visible_.capacity() * 4 + stamps_.capacity() * 4 +
-                     color_rgbx_.capacity() * 4 + pixel_prep_.memory_bytes();
+                     pixel_prep_.memory_bytes();
   for (const auto& v : chunk_keys_) work += v.capacity() * 8;
   for (const auto& v : chunk_new_) work += v.capacity() * 8;
   for (const auto& v : chunk_found_) work += v.capacity() * 4;

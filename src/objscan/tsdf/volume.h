@@ -126,8 +126,7 @@ class TsdfVolume {
   std::vector<std::uint64_t> new_keys_;                 // sorted, unique new keys
   std::vector<std::int32_t> visible_;                   // blocks to update this frame
   std::vector<std::uint32_t> stamps_;                   // per block: last frame that listed it
-  std::vector<std::uint32_t> color_rgbx_;               // the frame's colour, 4 bytes per pixel
-  detail::PixelPrep pixel_prep_;                        // point-to-plane factors, contour flags
+  detail::PixelPrep pixel_prep_;                        // point-to-plane factors, contour flags, colour
   std::uint32_t frame_counter_ = 0;
 };
 

@@ -70,11 +70,10 @@ inline void blend_channel8(std::uint8_t* c, __m256 obs, F8 w, F8 w_obs, F8 inv_t
 }
 
 struct Row {
-  F8 x, y, z;  // camera-frame positions of the row's 8 voxels
+  F8 x{0.0f}, y{0.0f}, z{0.0f};  // camera-frame positions of the row's 8 voxels
 };
 
-// A row between the stages; rows are processed in pairs, stage by stage, so
-// that the gathers of both are in flight together.
+// A row between the stages (integrate_slice).
 struct RowState {
   __m256 mask;     // lanes still to update
   __m256i pixel;   // their pixels
@@ -147,14 +146,18 @@ inline void gather_planes(const IntegrateParams& p, RowState& s) {
   blend_channel8(b.b + i, channel(s.rgbx, 16), w, w_obs, inv_total, mask);
 }
 
-// Two rows of 8 voxels, stage by stage.
-inline void integrate_rows(const IntegrateParams& p, const Row (&rows)[2], VoxelBlock& b, int i0, int i1) {
-  RowState s[2];
-  const bool in0 = project(p, rows[0], s[0]), in1 = project(p, rows[1], s[1]);
-  if (in0) gather_planes(p, s[0]);
-  if (in1) gather_planes(p, s[1]);
-  if (in0) fuse_row(p, rows[0], s[0], b, i0);
-  if (in1) fuse_row(p, rows[1], s[1], b, i1);
+// The 8 rows of slice z (voxels with that z), stage by stage: all 8
+// projections, then all 8 rows' pixel loads, then the updates, so that the
+// pixel loads (cache misses, mostly) are in flight together; two rows at a
+// time were ~20% slower (bench_tsdf BM_Integrate/0/0 fuse_ms).
+inline void integrate_slice(const IntegrateParams& p, const Row (&rows)[kBlockSide], VoxelBlock& b, int z) {
+  RowState s[kBlockSide];
+  bool in[kBlockSide];
+  for (int y = 0; y < kBlockSide; ++y) in[y] = project(p, rows[y], s[y]);
+  for (int y = 0; y < kBlockSide; ++y)
+    if (in[y]) gather_planes(p, s[y]);
+  for (int y = 0; y < kBlockSide; ++y)
+    if (in[y]) fuse_row(p, rows[y], s[y], b, voxel_index(0, y, z));
 }
 
 // Asks for slice z (the voxels with that z) of the block to be updated next:
@@ -192,10 +195,9 @@ std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3],
   };
   for (int z = 0; z < kBlockSide; ++z) {
     if (next != nullptr) prefetch_slice(next, z);
-    for (int y = 0; y < kBlockSide; y += 2) {
-      const Row rows[2] = {row_at(y, z), row_at(y + 1, z)};
-      integrate_rows(p, rows, block, kBlockSide * (y + kBlockSide * z), kBlockSide * (y + 1 + kBlockSide * z));
-    }
+    Row rows[kBlockSide];
+    for (int y = 0; y < kBlockSide; ++y) rows[y] = row_at(y, z);
+    integrate_slice(p, rows, block, z);
   }
   return block_min_tsdf(block);
 }

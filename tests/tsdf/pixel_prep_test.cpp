@@ -74,27 +74,46 @@ ImageF rough_depth(const PinholeCamera& cam, int width) {
   return d;
 }
 
+// Random colours of that size.
+ImageRgb8 random_color(int width, int height) {
+  ImageRgb8 c(width, height);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      c(x, y) = Rgb8{static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng)),
+                     static_cast<std::uint8_t>(byte(rng))};
+  return c;
+}
+
 TEST(PixelPrep, Avx2PathMatchesThePortableLoopBitForBit) {
   if (!detail::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
   const PinholeCamera cam = testing::test_camera();
   int estimated = 0;
   for (const int width : {cam.width, cam.width - 3, 17, 9}) {  // widths off the 8-pixel grid too
     const ImageF depth = rough_depth(cam, width);
+    const ImageRgb8 colors[2] = {ImageRgb8(), random_color(width, cam.height)};
     PinholeCamera c = cam;
     c.width = width;
     for (const bool point_to_plane : {true, false})
       for (const bool contours : {true, false}) {
+        const ImageRgb8& color = colors[point_to_plane];  // with and without colour
         detail::PixelPrepOptions o{point_to_plane, contours, 0.04f, 0.1f, 3.0f};
         detail::PixelPrep fast, portable;
-        fast.compute(depth, ImageRgb8(), c, o);
+        fast.compute(depth, color, c, o);
         o.use_avx2 = false;
-        portable.compute(depth, ImageRgb8(), c, o);
+        portable.compute(depth, color, c, o);
         ASSERT_EQ(fast.planes().size(), portable.planes().size());
         for (std::size_t i = 0; i < fast.planes().size(); ++i) {
           const detail::PixelPlane &a = fast.planes()[i], &b = portable.planes()[i];
           ASSERT_EQ(std::memcmp(&a.e, &b.e, sizeof a.e), 0) << "width " << width << " pixel " << i << ": e " << a.e
                                                             << " vs " << b.e;
           ASSERT_EQ(a.normal, b.normal) << "width " << width << " pixel " << i;
+          ASSERT_EQ(a.rgbx, b.rgbx) << "width " << width << " pixel " << i;
+          if (!color.empty()) {
+            ASSERT_EQ(b.rgbx, detail::pack_rgbx(color(static_cast<int>(i) % width, static_cast<int>(i) / width)))
+                << "pixel " << i;
+          }
           estimated += point_to_plane && b.normal != math::pack_normal(0.0f, 0.0f, -1.0f);
         }
       }

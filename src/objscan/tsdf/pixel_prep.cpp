@@ -36,11 +36,12 @@ void prep_pixel(const PrepRow& r, int x) {
   const PixelPrepOptions& o = r.options;
   const std::uint32_t projective = math::pack_normal(0.0f, 0.0f, -1.0f);
   const float d0 = r.row[x];
+  const std::uint32_t rgbx = r.color != nullptr ? pack_rgbx(r.color[x]) : 0u;
   if (!(d0 >= o.depth_min_m && d0 <= o.depth_max_m)) {
-    r.out[x] = PixelPlane{std::numeric_limits<float>::quiet_NaN(), projective};
+    r.out[x] = PixelPlane{std::numeric_limits<float>::quiet_NaN(), projective, rgbx};
     return;
   }
-  r.out[x] = PixelPlane{d0, projective};
+  r.out[x] = PixelPlane{d0, projective, rgbx};
   const float dl = x > 0 ? r.row[x - 1] : 0.0f, dr = x + 1 < r.width ? r.row[x + 1] : 0.0f;
   const float du = r.up ? r.up[x] : 0.0f, dd = r.down ? r.down[x] : 0.0f;
   if (o.flag_contours && math::is_contour(d0, dl, dr, du, dd, o.sdf_trunc_m)) {
@@ -71,16 +72,9 @@ int prep_span_fast(const PrepRow& r, int x0, int x1) {
   return x0;
 }
 
-// Row y's colour into its planes' rgbx words.
-void copy_colors(const ImageRgb8& color, int y, PixelPlane* out) {
-  const Rgb8* c = color.row(y);
-  for (int x = 0; x < color.width(); ++x)
-    out[x].rgbx = c[x].r | (static_cast<std::uint32_t>(c[x].g) << 8) | (static_cast<std::uint32_t>(c[x].b) << 16);
-}
-
 // The planes of row y, and the nearest contour depth per tile of the row
 // (tile_min must hold +inf for the tiles of this row's tile row); the
-// interior with AVX2 where the CPU has it. Then the row's colour.
+// interior with AVX2 where the CPU has it; the colour rides along.
 void prep_row(const ImageF& depth, const ImageRgb8& color, const PinholeCamera& cam, const PixelPrepOptions& o,
               int y, PixelPlane* out, float* tile_min) {
   const int w = depth.width(), h = depth.height();
@@ -91,6 +85,7 @@ void prep_row(const ImageF& depth, const ImageRgb8& color, const PinholeCamera& 
   r.ref_row = depth.row(y & ~1);
   r.ref_out = out - static_cast<std::ptrdiff_t>(y & 1) * w;
   r.out = out;
+  r.color = color.empty() ? nullptr : color.row(y);
   r.tile_min = tile_min;
   r.y = y;
   r.width = w;
@@ -104,7 +99,6 @@ void prep_row(const ImageF& depth, const ImageRgb8& color, const PinholeCamera& 
   const int v0 = std::min(kLanes, w), v1 = std::max(v0, (w - 1) / kLanes * kLanes);
   for (int x = 0; x < v0; ++x) prep_pixel(r, x);
   for (int x = prep_span_fast(r, v0, v1); x < w; ++x) prep_pixel(r, x);
-  if (!color.empty()) copy_colors(color, y, out);
 }
 
 }  // namespace

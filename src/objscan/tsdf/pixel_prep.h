@@ -36,6 +36,11 @@ struct alignas(16) PixelPlane {
   std::uint32_t unused = 0;
 };
 
+// A colour as PixelPlane::rgbx.
+inline std::uint32_t pack_rgbx(Rgb8 c) {
+  return c.r | (static_cast<std::uint32_t>(c.g) << 8) | (static_cast<std::uint32_t>(c.b) << 16);
+}
+
 struct PixelPrepOptions {
   bool point_to_plane = true;  // estimate the planes (else the projective distance)
   bool flag_contours = true;   // flag pixels near foreground contours

@@ -40,14 +40,28 @@ inline __m256i load_even_normals(const PixelPlane* p) {
   return _mm256_castps_si256(_mm256_permute2f128_ps(n02, n46, 0x20));
 }
 
-// Stores 8 planes (e, normal; rgbx and unused 0).
-inline void store_planes(PixelPlane* p, F8 e, __m256i n) {
-  static_assert(sizeof(PixelPlane) == 16 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4);
+// 8 pixels' colours (24 bytes from c) as rgbx words (pack_rgbx), in 16-byte
+// loads that end at the last pixel's last byte.
+inline __m256i load_rgbx(const Rgb8* c) {
+  static_assert(sizeof(Rgb8) == 3);
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(c);
+  const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes));      // pixels 0-3 at byte 0
+  const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 8));  // pixels 4-7 at byte 4
+  const __m128i spread_lo = _mm_setr_epi8(0, 1, 2, -1, 3, 4, 5, -1, 6, 7, 8, -1, 9, 10, 11, -1);
+  const __m128i spread_hi = _mm_setr_epi8(4, 5, 6, -1, 7, 8, 9, -1, 10, 11, 12, -1, 13, 14, 15, -1);
+  return _mm256_setr_m128i(_mm_shuffle_epi8(lo, spread_lo), _mm_shuffle_epi8(hi, spread_hi));
+}
+
+// Stores 8 planes (e, normal, rgbx; unused 0).
+inline void store_planes(PixelPlane* p, F8 e, __m256i n, __m256i rgbx) {
+  static_assert(sizeof(PixelPlane) == 16 && offsetof(PixelPlane, e) == 0 && offsetof(PixelPlane, normal) == 4 &&
+                offsetof(PixelPlane, rgbx) == 8);
   const __m256i zero = _mm256_setzero_si256();
   const __m256i lo = _mm256_unpacklo_epi32(_mm256_castps_si256(e.v), n);  // e n of pixels 0 1 | 4 5
   const __m256i hi = _mm256_unpackhi_epi32(_mm256_castps_si256(e.v), n);  // 2 3 | 6 7
-  const __m256i p04 = _mm256_unpacklo_epi64(lo, zero), p15 = _mm256_unpackhi_epi64(lo, zero);
-  const __m256i p26 = _mm256_unpacklo_epi64(hi, zero), p37 = _mm256_unpackhi_epi64(hi, zero);
+  const __m256i c_lo = _mm256_unpacklo_epi32(rgbx, zero), c_hi = _mm256_unpackhi_epi32(rgbx, zero);  // rgbx 0
+  const __m256i p04 = _mm256_unpacklo_epi64(lo, c_lo), p15 = _mm256_unpackhi_epi64(lo, c_lo);
+  const __m256i p26 = _mm256_unpacklo_epi64(hi, c_hi), p37 = _mm256_unpackhi_epi64(hi, c_hi);
   auto* out = reinterpret_cast<__m256i*>(p);
   _mm256_storeu_si256(out + 0, _mm256_permute2x128_si256(p04, p15, 0x20));
   _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(p26, p37, 0x20));
@@ -107,7 +121,8 @@ void prep_span_avx2(const PrepRow& r, int x0, int x1) {
       e = select(use_ref, ref_e, e);
       n = select(use_ref, ref, n);
     }
-    store_planes(r.out + x, select(valid, e, nan), select(valid, n, projective));
+    const __m256i rgbx = r.color != nullptr ? load_rgbx(r.color + x) : _mm256_setzero_si256();
+    store_planes(r.out + x, select(valid, e, nan), select(valid, n, projective), rgbx);
   }
 }
 

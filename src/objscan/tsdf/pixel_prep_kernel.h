@@ -15,6 +15,7 @@ struct PrepRow {
   const float* ref_row = nullptr;         // depth row y & ~1, where each 2x2's shared normal is estimated
   const PixelPlane* ref_out = nullptr;    // its planes (this row's own when y is even)
   PixelPlane* out = nullptr;              // row y's planes
+  const Rgb8* color = nullptr;            // row y's colour (null: none, rgbx = 0)
   float* tile_min = nullptr;              // per contour tile of the row, the nearest contour depth
   int y = 0, width = 0;
   float ifx = 0, ify = 0, cx = 0;  // 1 / fx, 1 / fy, and the principal point's x

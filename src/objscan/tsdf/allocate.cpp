@@ -7,6 +7,7 @@
 // then sorted and inserted serially, so block indices are deterministic.
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cmath>
 
 #include "objscan/core/parallel.h"
@@ -121,6 +122,22 @@ void check_reach(const TsdfOptions& o, const Pose& world_from_camera, const Pinh
           world_from_camera.translation().norm(), (kBlockCoordMax - 2) * block_m, o.voxel_size_m);
 }
 
+// Sorts the list of this frame's blocks (each once; exactly those stamped
+// with `frame`): by a scan of the stamps where the pool is not much larger
+// than the list. At 8k of 12k blocks (bench_tsdf BM_Integrate/0/0) std::sort
+// took 0.3 of the 2 ms of allocation, the scan next to nothing.
+void sort_visible(const std::vector<std::uint32_t>& stamps, std::uint32_t frame, std::vector<std::int32_t>& visible) {
+  constexpr std::size_t kScanRatio = 16;  // pool / list below which the scan wins
+  if (stamps.size() > kScanRatio * visible.size()) {
+    std::sort(visible.begin(), visible.end());
+    return;
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < stamps.size(); ++i)
+    if (stamps[i] == frame) visible[n++] = static_cast<std::int32_t>(i);
+  assert(n == visible.size());
+}
+
 }  // namespace
 
 std::size_t TsdfVolume::allocate_band(const ImageF& depth, const PinholeCamera& cam,
@@ -181,7 +198,7 @@ std::size_t TsdfVolume::allocate_band(const ImageF& depth, const PinholeCamera& 
     hash_.insert_new(key, i);
     visible_.push_back(i);
   }
-  std::sort(visible_.begin(), visible_.end());
+  sort_visible(stamps_, frame, visible_);
   return new_keys_.size();
 }
 

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """The benchmark peer of `objscan reconstruct` (issue 5): Open3D 0.16 (Debian's
 python3-open3d, CPU, OMP_NUM_THREADS=2, passive waiting) on the same
-7-Scenes redkitchen frames, side by side with objscan: ATE RMSE against the
-ground truth (through `objscan eval traj`) and frames per second.
+7-Scenes redkitchen frames, or with --synth on a synthetic scan that
+`objscan synth` renders (tabletop orbit, Carmine noise, 300 frames), side by
+side with objscan: ATE RMSE against the ground truth (through `objscan eval
+traj`) and frames per second.
 
   open3d legacy hybrid   o3d.pipelines.odometry.compute_rgbd_odometry with
                          RGBDOdometryJacobianFromHybridTerm, frame to frame,
@@ -21,15 +23,17 @@ ground truth (through `objscan eval traj`) and frames per second.
                          report.json's frames/s (decoding included)
 
 Open3D is a peer only, never a dependency of objscan. Run from the source tree:
-  bench/open3d_odometry.py [--objscan build/apps/objscan/objscan] [--max-frames 200]
+  bench/open3d_odometry.py [--objscan build/apps/objscan/objscan] [--max-frames 200] [--synth]
 """
 import argparse
+import glob
 import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
+import zipfile
 
 # Open3D's OpenMP threads busy-wait by default: on a shared 2-core machine that
 # slows everything down (../shared/data/README.md). Set before importing it.
@@ -55,6 +59,24 @@ def load_frames(folder, n):
     """Depth (uint16 mm, 65535 -> 0) and colour of the first n frames, with their numbers."""
     return [(int(os.path.basename(stem)[len("frame-"):]), depth, color)
             for stem, depth, color in read_frames(folder, n)]
+
+
+def synth_scan(objscan, n, folder):
+    """Renders a synthetic scan (objscan synth's defaults, n frames) into folder; returns
+    (the zip, its ground truth .log, the frames as load_frames gives them, K)."""
+    scan = os.path.join(folder, "synth.zip")
+    subprocess.run([objscan, "synth", "--frames", str(n), "-o", scan], check=True, capture_output=True)
+    with zipfile.ZipFile(scan) as z:
+        z.extractall(os.path.join(folder, "synth"))
+    frames = []
+    for depth_path in sorted(glob.glob(os.path.join(folder, "synth", "depth", "*.png"))):
+        stem = os.path.basename(depth_path)[: -len(".png")]
+        depth = np.asarray(o3d.io.read_image(depth_path)).astype(np.uint16)  # mm, 0 = none
+        color = np.asarray(o3d.io.read_image(os.path.join(folder, "synth", "rgb", stem + ".jpg")))
+        frames.append((int(stem.split("-")[0]), depth, color))
+    cam = json.load(open(os.path.join(folder, "synth.synth.json")))["camera"]
+    k = np.array([[cam["fx"], 0, cam["cx"]], [0, cam["fy"], cam["cy"]], [0, 0, 1]])
+    return scan, os.path.join(folder, "synth.gt.log"), frames, k
 
 
 def write_log(path, numbers, poses):
@@ -199,37 +221,43 @@ def main():
     ap.add_argument("--max-frames", type=int, default=500, help="the first N frames of the sequence")
     ap.add_argument("--skip-legacy", action="store_true")
     ap.add_argument("--skip-tensor", action="store_true")
+    ap.add_argument("--synth", action="store_true", help="a synthetic scan (300 frames or --max-frames) instead")
     a = ap.parse_args()
-    frames = load_frames(a.data, a.max_frames)
-    k = np.loadtxt(os.path.join(a.data, "camera-intrinsics.txt"))
-    numbers = [f[0] for f in frames]
-    print(f"Open3D {o3d.__version__}, OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}; {len(frames)} frames of {a.data}",
-          flush=True)
     tmp = tempfile.mkdtemp(prefix="objscan-o3d-odometry-")
+    if a.synth:
+        data, gt, frames, k = synth_scan(a.objscan, min(a.max_frames, 300), tmp)
+        what = "synthetic tabletop orbit (objscan synth, Carmine noise)"
+    else:
+        data, gt, frames = a.data, a.data, load_frames(a.data, a.max_frames)
+        k = np.loadtxt(os.path.join(a.data, "camera-intrinsics.txt"))
+        what = "7-Scenes redkitchen"
+    numbers = [f[0] for f in frames]
+    print(f"Open3D {o3d.__version__}, OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}; {len(frames)} frames of {data}",
+          flush=True)
     rows = []
-    report, code = objscan_reconstruct(a.objscan, a.data, len(frames), os.path.join(tmp, "objscan"))
+    report, code = objscan_reconstruct(a.objscan, data, len(frames), os.path.join(tmp, "objscan"))
     status = report["status"] + ("" if report["status"] == "success" else f" at {report['lost_at']}")
-    rows.append(("objscan reconstruct (hybrid, f2m)", ate_cm(a.objscan, a.data, os.path.join(tmp, "objscan",
-                                                                                          "trajectory.log")),
+    rows.append(("objscan reconstruct (hybrid, f2m)", ate_cm(a.objscan, gt, os.path.join(tmp, "objscan",
+                                                                                      "trajectory.log")),
                  report["frames_per_second"], f"{status}; {report['frames']['tracked']} tracked"))
     print(f"objscan: {rows[-1]}", flush=True)
     if not a.skip_legacy:
         poses, fps, failures = legacy_hybrid(frames, k)
         est = os.path.join(tmp, "legacy.log")
         write_log(est, numbers, poses)
-        rows.append(("Open3D legacy hybrid (f2f)", ate_cm(a.objscan, a.data, est), fps, f"{failures} failed pairs"))
+        rows.append(("Open3D legacy hybrid (f2f)", ate_cm(a.objscan, gt, est), fps, f"{failures} failed pairs"))
         print(f"legacy: {rows[-1]}", flush=True)
     if not a.skip_tensor:
         poses, fps, ms = tensor_frame_to_model(frames, k)
         est = os.path.join(tmp, "tensor.log")
         write_log(est, numbers, poses)
-        rows.append(("Open3D tensor SLAM (f2m, CPU)", ate_cm(a.objscan, a.data, est), fps,
+        rows.append(("Open3D tensor SLAM (f2m, CPU)", ate_cm(a.objscan, gt, est), fps,
                      ", ".join(f"{n} {v:.0f} ms" for n, v in ms.items())))
         print(f"tensor: {rows[-1]}", flush=True)
     print(f"\n{'system':36} {'ATE cm':>7} {'frames/s':>9}  notes")
     for name, ate, fps, note in rows:
         print(f"{name:36} {ate:7.2f} {fps:9.2f}  {note}")
-    print(f"({len(frames)} frames of 7-Scenes redkitchen, 640x480; ATE RMSE after se3 alignment, by frame index; "
+    print(f"({len(frames)} frames of {what}, 640x480; ATE RMSE after se3 alignment, by frame index; "
           f"outputs in {tmp})")
 
 

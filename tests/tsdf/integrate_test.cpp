@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_scene.h"
+#include "objscan/tsdf/cpu_features.h"
 #include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/pixel_prep.h"
 #include "objscan/tsdf/volume.h"

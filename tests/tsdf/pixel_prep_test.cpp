@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "analytic_scene.h"
-#include "objscan/tsdf/integrate_kernel.h"
+#include "objscan/tsdf/cpu_features.h"
 #include "objscan/tsdf/voxel_math.h"
 
 namespace objscan::tsdf {

@@ -1,4 +1,6 @@
-// Which integration kernel this CPU can run.
+// Which SIMD paths this CPU can run.
+#include "objscan/tsdf/cpu_features.h"
+
 #include "objscan/tsdf/integrate_kernel.h"
 
 namespace objscan::tsdf::detail {
@@ -10,7 +12,8 @@ bool cpu_has_avx2() {
 }
 #else
 bool cpu_has_avx2() { return false; }
-std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3], VoxelBlock& block) {
+std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3], VoxelBlock& block,
+                                  const VoxelBlock* /*next*/) {
   return integrate_block_scalar(p, coords, block);
 }
 #endif

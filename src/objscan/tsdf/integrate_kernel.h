@@ -41,10 +41,10 @@ IntegrateParams make_integrate_params(const TsdfOptions& options, const PinholeC
 // Portable scalar kernel. Returns the block's VoxelBlock::min_tsdf() after the update.
 std::int16_t integrate_block_scalar(const IntegrateParams& p, const int coords[3], VoxelBlock& block);
 // The same with AVX2 + FMA, 8 voxels of a row at once (integrate_avx2.cpp),
-// bit-identical; only call where cpu_has_avx2() is true. `next`, if given, is
-// the block the caller will update next: its memory is prefetched.
+// bit-identical; only call where cpu_has_avx2() (cpu_features.h) is true.
+// `next`, if given, is the block the caller will update next: its memory is
+// prefetched.
 std::int16_t integrate_block_avx2(const IntegrateParams& p, const int coords[3], VoxelBlock& block,
                                   const VoxelBlock* next = nullptr);
-bool cpu_has_avx2();
 
 }  // namespace objscan::tsdf::detail

@@ -6,7 +6,7 @@
 
 #include "objscan/core/error.h"
 #include "objscan/core/parallel.h"
-#include "objscan/tsdf/integrate_kernel.h"
+#include "objscan/tsdf/cpu_features.h"
 #include "objscan/tsdf/pixel_prep_kernel.h"
 #include "objscan/tsdf/voxel_math.h"
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "objscan/core/parallel.h"
+#include "objscan/tsdf/cpu_features.h"
 #include "objscan/tsdf/integrate_kernel.h"
 #include "objscan/tsdf/voxel_reader.h"
 #include "objscan/tsdf/float_camera.h"

@@ -75,21 +75,32 @@ using ImageU16 = Image<std::uint16_t>;
 using ImageU8 = Image<std::uint8_t>;
 using ImageRgb8 = Image<Rgb8>;
 
+// Calls run(x0, kRun) for runs of kRun that cover [0, n) (run(0, n) if n <
+// kRun). The last run overlaps the one before, so run must write elements
+// [x0, x0 + len) only, from inputs it does not write.
+template <int kRun, typename Run>
+inline void for_each_run(int n, Run&& run) {
+  if (n < kRun) {
+    run(0, n);
+    return;
+  }
+  for (int x0 = 0; x0 < n; x0 += kRun) run(x0 + kRun <= n ? x0 : n - kRun, kRun);
+}
+
 // Calls fn(x) for every x in [0, n), in runs of kRun with a compile-time
 // trip count: GCC's -O2 vectoriser (the very-cheap cost model) only takes
 // loops that need no scalar epilogue, and a row's width is not known at
-// compile time. The last run overlaps the one before, so fn must write
-// element x only, from inputs it does not write.
+// compile time. As for_each_run, fn must write element x only, from inputs
+// it does not write.
 template <int kRun, typename Fn>
 inline void for_each_in_runs(int n, Fn&& fn) {
-  if (n < kRun) {
-    for (int x = 0; x < n; ++x) fn(x);
-    return;
-  }
-  for (int x0 = 0; x0 < n; x0 += kRun) {
-    const int x = x0 + kRun <= n ? x0 : n - kRun;
-    for (int k = 0; k < kRun; ++k) fn(x + k);
-  }
+  for_each_run<kRun>(n, [&](int x0, int len) {
+    if (len < kRun) {
+      for (int x = x0; x < x0 + len; ++x) fn(x);
+      return;
+    }
+    for (int k = 0; k < kRun; ++k) fn(x0 + k);
+  });
 }
 
 }  // namespace objscan

@@ -84,8 +84,7 @@ void resample_rows(const ImageF& depth_m, int w, int h, const PinholeCamera& cam
         sample(x0 + k, y, tx, ty, u[k] - float(tx), v[k] - float(ty));
       }
     };
-    if (w < kRun) return run(0, w);
-    for (int x = 0; x < w; x += kRun) run(std::min(x, w - kRun), kRun);  // the last run may overlap (same values)
+    for_each_run<kRun>(w, run);
   });
 }
 

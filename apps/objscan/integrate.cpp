@@ -4,6 +4,8 @@
 //   mesh.report.json      options, counts, memory and timings, to reproduce it;
 //   --preview DIR         raycast views of the volume (colour | shaded normals)
 //                         from 4 of the frames' poses and one 1.5 m behind the middle one.
+// Colour is registered to depth first where the scan's is not (raw Kinect v1,
+// 7-Scenes; --color-camera, as objscan reconstruct).
 // Poses: --poses (TUM or Redwood .log; TUM matched to frames by timestamp when
 // the scan has them, else by frame index), or the scan's own ground truth
 // (7-Scenes pose files, a Redwood .gt.log sidecar). Frames without a pose are
@@ -28,6 +30,9 @@
 #include "objscan/io/image_codec.h"
 #include "objscan/io/ply.h"
 #include "objscan/io/trajectory_io.h"
+#include "objscan/pipeline/report.h"
+#include "objscan/tracking/color_registration.h"
+#include "objscan/tracking/preprocess.h"
 #include "objscan/tsdf/preview.h"
 #include "objscan/tsdf/volume.h"
 #include "subcommands.h"
@@ -45,6 +50,7 @@ struct IntegrateArgs {
   std::string output;
   std::string preview;  // folder for raycast views, or empty
   tsdf::TsdfOptions tsdf;
+  std::string color_camera = "auto";  // tracking::color_registration_for
   double max_dt_s = 0.02;  // TUM poses: largest |t_frame - t_pose| of a match
   std::size_t max_frames = 0;
   int threads = 0;
@@ -111,9 +117,30 @@ std::optional<PoseLookup> pose_lookup(const IntegrateArgs& a, const io::FrameSou
   return PoseLookup(io::read_trajectory(a.poses), tum && src.has_timestamps(), a.max_dt_s);
 }
 
+// Resamples the frame's colour onto the depth camera (raw Kinect v1 and the
+// like), as the tracker's preprocessing does.
+class ColorRegistrar {
+ public:
+  ColorRegistrar(const tracking::ColorRegistration& r, const tsdf::TsdfOptions& o) {
+    options_.color_registration = r;
+    options_.bilateral = false;
+    options_.depth_min_m = o.depth_min_m;
+    options_.depth_max_m = o.depth_max_m;
+  }
+  void apply(const PinholeCamera& camera, RgbdFrame& frame) {
+    if (!options_.color_registration.enabled || frame.color.empty()) return;
+    tracking::preprocess(frame, camera, options_, out_);
+    std::swap(frame.color, out_.color);
+  }
+
+ private:
+  tracking::PreprocessOptions options_;
+  tracking::PreprocessedFrame out_;
+};
+
 // Reads and fuses every frame with a pose.
 Totals fuse_all(const IntegrateArgs& a, io::FrameSource& src, const std::optional<PoseLookup>& lookup,
-                tsdf::TsdfVolume& volume) {
+                ColorRegistrar& registrar, tsdf::TsdfVolume& volume) {
   Totals t;
   Progress progress("frames", a.max_frames ? std::optional<std::size_t>(a.max_frames) : src.frame_count());
   RgbdFrame frame;
@@ -131,6 +158,9 @@ Totals fuse_all(const IntegrateArgs& a, io::FrameSource& src, const std::optiona
       ++t.skipped_no_pose;
       continue;
     }
+    t0 = Clock::now();
+    registrar.apply(src.camera(), frame);
+    t.read_ms += ms_since(t0);  // reading includes the colour's registration
     const tsdf::IntegrateStats s = volume.integrate(frame, src.camera(), *pose);
     t.allocate_ms += s.allocate_ms;
     t.prepare_ms += s.prepare_ms;
@@ -165,15 +195,24 @@ void write_previews(const fs::path& dir, const tsdf::TsdfVolume& volume, const P
 void run(const IntegrateArgs& a) {
   require(!a.output.empty(), "integrate: give the output mesh with -o mesh.ply");
   require(fs::path(a.output).extension() == ".ply", "-o {}: the mesh must be a .ply file", a.output);
+  // The output's folder now, not after the fusion: a path that cannot be
+  // written fails before the work.
+  if (const fs::path dir = fs::path(a.output).parent_path(); !dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    require(!ec, "-o {}: cannot create the folder {}: {}", a.output, dir.string(), ec.message());
+  }
   const ThreadLimit limit(a.threads);
   io::SourceOptions so;
   so.compute_intensity = false;
   so.load_ground_truth = a.poses.empty();
   const auto src = io::open_frame_source(a.scan, so);
   const std::optional<PoseLookup> lookup = pose_lookup(a, *src);
+  const tracking::ColorRegistration registration = tracking::color_registration_for(a.color_camera, src->color_registered());
+  ColorRegistrar registrar(registration, a.tsdf);
   tsdf::TsdfVolume volume(a.tsdf);
   const auto t_start = Clock::now();
-  const Totals t = fuse_all(a, *src, lookup, volume);
+  const Totals t = fuse_all(a, *src, lookup, registrar, volume);
   require(t.frames > 0, "{}: no frame could be integrated ({} without a pose, {} unreadable)", a.scan,
           t.skipped_no_pose, t.bad_frames);
   auto t0 = Clock::now();
@@ -187,6 +226,7 @@ void run(const IntegrateArgs& a) {
   const nlohmann::json report = {
       {"scan", a.scan}, {"format", src->format_name()}, {"poses", a.poses.empty() ? "scan ground truth" : a.poses},
       {"pose_matching", lookup ? std::string(lookup->rule()) : "per frame"}, {"options", options_json(a.tsdf)},
+      {"color_registration", pipeline::color_registration_json(registration)},
       {"camera", src->camera().to_string()},
       {"frames", {{"integrated", t.frames}, {"skipped_no_pose", t.skipped_no_pose}, {"unreadable", t.bad_frames}}},
       {"blocks", volume.num_blocks()}, {"memory_mb", static_cast<double>(volume.memory_bytes()) / 1e6},
@@ -221,6 +261,7 @@ void add_integrate(CLI::App& sub) {
   sub.add_option("--depth-min", a->tsdf.depth_min_m, "ignore depth below this, metres")->capture_default_str();
   sub.add_flag("!--projective", a->tsdf.point_to_plane,
                "fuse the projective distance d - z (as Open3D) instead of the point-to-plane distance");
+  sub.add_option("--color-camera", a->color_camera, std::string(kColorCameraHelp))->capture_default_str();
   sub.add_option("--max-dt", a->max_dt_s, "TUM poses: largest frame-pose time difference, s")->capture_default_str();
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();

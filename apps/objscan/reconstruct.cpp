@@ -53,20 +53,12 @@ struct ReconstructArgs {
   bool no_resume = false;
 };
 
-// --color-camera auto: kinect1 where the source says its colour is not
-// registered to depth (raw Kinect v1, 7-Scenes), else none.
-// (color_registered: the source's FrameSource::color_registered()).
-std::string color_camera(const ReconstructArgs& a, bool color_registered) {
-  if (a.color_camera != "auto") return a.color_camera;
-  return color_registered ? "none" : "kinect1";
-}
-
 pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_registered) {
   pipeline::ReconstructOptions o;
   tracking::TrackerOptions& t = o.tracker;
   t.odometry.method = odometry::parse_method(a.method);
   t.odometry.lambda_rgbd = a.lambda_rgbd;
-  t.preprocess.color_registration = tracking::parse_color_registration(color_camera(a, color_registered));
+  t.preprocess.color_registration = tracking::color_registration_for(a.color_camera, color_registered);
   t.tsdf.voxel_size_m = a.voxel_m;
   t.tsdf.sdf_trunc_m = a.trunc_m;
   t.model_scale = a.model_scale;
@@ -165,10 +157,7 @@ void add_reconstruct(CLI::App& sub) {
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
   sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d")->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K), overriding the scan's");
-  sub.add_option("--color-camera", a->color_camera,
-                 "register colour to depth: auto (kinect1 for raw Kinect v1 scans such as 7-Scenes, else none), none (already registered), kinect1 (raw Kinect v1, e.g. 7-Scenes: "
-                 "f 525 px, 2.5 cm baseline) or fx,fy,cx,cy,tx,ty,tz (colour intrinsics, depth-to-colour offset m)")
-      ->capture_default_str();
+  sub.add_option("--color-camera", a->color_camera, std::string(kColorCameraHelp))->capture_default_str();
   sub.add_flag("--json", a->json, "print report.json instead of the summary");
   sub.add_flag("--no-prefetch", a->no_prefetch, "decode frames on the tracking thread (no pipelined I/O)");
   sub.add_flag("--no-mesh", a->no_mesh, "skip mesh extraction (trajectory and report only)");

@@ -71,6 +71,32 @@ TEST_F(CliIntegrate, TumPosesAreMatchedByTimestamp) {
   EXPECT_EQ(report["pose_matching"], "nearest timestamp");
 }
 
+// --color-camera: auto leaves a registered scan's colour alone (synth), an
+// explicit colour camera resamples it (and the report says which).
+TEST_F(CliIntegrate, ColourIsRegisteredToDepthWhereAsked) {
+  const std::string scan = (dir_ / "scan.zip").string();
+  CliRun r = objscan("integrate " + scan + " --voxel 0.01 -o " + (dir_ / "auto.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir_ / "auto.report.json"))["color_registration"], "none");
+  r = objscan("integrate " + scan + " --voxel 0.01 --color-camera 131.25,131.25,79.5,59.5,0.05,0,0 -o " +
+              (dir_ / "shifted.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto reg = nlohmann::json::parse(read_file(dir_ / "shifted.report.json"))["color_registration"];
+  EXPECT_EQ(reg["fx"], 131.25);
+  EXPECT_EQ(reg["depth_to_color_m"][0], 0.05);
+  // The same geometry, other colours: a 5 cm offset moves every texel.
+  const TriangleMesh a = io::read_ply_mesh(dir_ / "auto.ply"), b = io::read_ply_mesh(dir_ / "shifted.ply");
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.colors.size(), b.colors.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.colors.size(); ++i) differ += !(a.colors[i] == b.colors[i]);
+  EXPECT_GT(differ, a.colors.size() / 2);
+  r = objscan("integrate " + scan + " --color-camera bogus -o " + (dir_ / "bad.ply").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("colour registration 'bogus'"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.ply"));
+}
+
 TEST_F(CliIntegrate, BadInputEndsWithOneClearLine) {
   CliRun r = objscan("integrate " + (dir_ / "scan.zip").string() + " --voxel -1 -o " + (dir_ / "x.ply").string());
   EXPECT_EQ(r.code, 1);

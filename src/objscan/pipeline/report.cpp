@@ -12,15 +12,11 @@ double median(std::vector<double>& v) {
   return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
-namespace {
-
 nlohmann::json color_registration_json(const tracking::ColorRegistration& r) {
   if (!r.enabled) return "none";
   const Eigen::Vector3d& t = r.depth_to_color_m;
   return {{"fx", r.fx}, {"fy", r.fy}, {"cx", r.cx}, {"cy", r.cy}, {"depth_to_color_m", {t.x(), t.y(), t.z()}}};
 }
-
-}  // namespace
 
 nlohmann::json options_json(const ReconstructOptions& options) {
   const tracking::TrackerOptions& t = options.tracker;

@@ -13,6 +13,8 @@ namespace objscan::pipeline {
 
 // The tracker's options as JSON (every field that changes the result).
 nlohmann::json options_json(const ReconstructOptions& options);
+// A colour registration as the reports write it: "none", or its camera and offset.
+nlohmann::json color_registration_json(const tracking::ColorRegistration& registration);
 
 // A frame the tracker rejected, for the report.
 struct Rejection {

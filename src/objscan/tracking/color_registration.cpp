@@ -28,6 +28,11 @@ void ColorRegistration::check() const {
           "color_registration depth_to_color_m must be finite and under 1 m");
 }
 
+ColorRegistration color_registration_for(const std::string& text, bool source_color_registered) {
+  if (text != "auto") return parse_color_registration(text);
+  return source_color_registered ? ColorRegistration{} : ColorRegistration::kinect_v1();
+}
+
 ColorRegistration parse_color_registration(const std::string& text) {
   if (text == "none") return {};
   if (text == "kinect1") return ColorRegistration::kinect_v1();

@@ -47,6 +47,11 @@ struct ColorRegistration {
 // "none" (off), "kinect1" (kinect_v1()) or "fx,fy,cx,cy,tx,ty,tz" (the
 // colour intrinsics and depth_to_color_m); throws InvalidArgument otherwise.
 ColorRegistration parse_color_registration(const std::string& text);
+// The registration a --color-camera value names: "auto" is kinect1 where the
+// source says its colour is not registered to depth
+// (FrameSource::color_registered(): raw Kinect v1, 7-Scenes), else none;
+// anything else as parse_color_registration.
+ColorRegistration color_registration_for(const std::string& text, bool source_color_registered);
 
 namespace detail {
 

@@ -86,7 +86,6 @@ class VoxelReader {
     return true;
   }
 
-
  private:
   // The tsdf of the cell's 8 corners: one block and fixed offsets in the
   // usual case, locate_cell where the cell straddles block borders.

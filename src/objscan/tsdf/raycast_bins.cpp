@@ -1,13 +1,19 @@
-// Tile bins of the blocks that may hold surface (internal): each block's box
-// (its cells plus a voxel of margin) is projected by its 8 corners, and the
+// Tile bins of the blocks that may hold surface (internal): each block's
+// near-surface box (the box of its voxels within kFreeBlockVox of the
+// surface, grown by kNearBoxMarginVox) is projected by its 8 corners, and the
 // block is listed in every tile its projection covers, nearest first. A ray
 // then finds the first box it enters with slab tests against its tile's list,
 // instead of marching through empty space (InfiniTAM's rendering range,
 // Kaehler et al. 2015, made exact per ray).
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "objscan/tsdf/raycast_bins.h"
 
@@ -23,7 +29,8 @@ struct Projector {
   Eigen::Matrix3f r;
   Eigen::Vector3f t;
   float fx, fy, cx, cy, width, height;
-  float block_m, margin_m, depth_min_m, depth_max_m;
+  float voxel_m, block_m, margin_m, depth_min_m, depth_max_m;
+  std::int16_t surface_below;
   int tiles_x, tiles_y;
   Eigen::Vector3f sides[4];  // unit inward normals of the view frustum's side planes (through the camera centre)
 };
@@ -38,16 +45,62 @@ bool sphere_out_of_view(const Projector& p, const Eigen::Vector3f& c, float radi
   return false;
 }
 
-// The tiles the block's box covers and its depth range; false if it is out of view.
-bool project_block(const Projector& p, const Eigen::Vector3i& coords, BlockFootprint& out) {
+// Bit x of row (y, z)'s mask: voxel (x, y, z) is observed and its stored
+// tsdf is below `below`. SSE2 (every x86-64) compares a row at once.
+inline unsigned row_mask(const std::int16_t* row, std::int16_t below) {
+#if defined(__SSE2__)
+  const __m128i t = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row));
+  const __m128i in = _mm_and_si128(_mm_cmplt_epi16(t, _mm_set1_epi16(below)),
+                                   _mm_cmpgt_epi16(t, _mm_set1_epi16(kUnobserved)));
+  return static_cast<unsigned>(_mm_movemask_epi8(_mm_packs_epi16(in, _mm_setzero_si128())));
+#else
+  unsigned m = 0;
+  for (int x = 0; x < kBlockSide; ++x) m |= static_cast<unsigned>(row[x] != kUnobserved && row[x] < below) << x;
+  return m;
+#endif
+}
+
+// The voxels of the block within kFreeBlockVox of the surface (stored tsdf
+// below surface_below): their index ranges lo..hi per axis; false if none.
+bool near_voxels(const VoxelBlock& b, std::int16_t surface_below, int* lo, int* hi) {
+  unsigned masks[3] = {0, 0, 0};  // x, y, z
+  for (int z = 0; z < kBlockSide; ++z)
+    for (int y = 0; y < kBlockSide; ++y) {
+      const unsigned m = row_mask(b.tsdf + voxel_index(0, y, z), surface_below);
+      masks[0] |= m;
+      masks[1] |= static_cast<unsigned>(m != 0) << y;
+      masks[2] |= static_cast<unsigned>(m != 0) << z;
+    }
+  if (masks[0] == 0) return false;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::countr_zero(masks[a]);
+    hi[a] = std::bit_width(masks[a]) - 1;
+  }
+  return true;
+}
+
+// The block's near-surface box, the tiles it covers and its depth range;
+// false if it is out of view or the block has no voxel near the surface.
+bool project_block(const Projector& p, const BlockPool& pool, std::int32_t b, BlockFootprint& out) {
+  const Eigen::Vector3i& coords = pool.coords(b);
+  // The bounding sphere of the block grown by the margin (which holds the
+  // near-surface box): its centre, and half its diagonal (sqrt(3) / 2, rounded up).
   const Eigen::Vector3f lo_w = coords.cast<float>() * p.block_m - Eigen::Vector3f::Constant(p.margin_m);
   const float side = p.block_m + 2.0f * p.margin_m;
-  const Eigen::Vector3f c0 = p.r * lo_w + p.t;
-  // The box's bounding sphere: its centre, and half its diagonal (sqrt(3) / 2, rounded up).
-  if (sphere_out_of_view(p, c0 + p.r * Eigen::Vector3f::Constant(0.5f * side), 0.8661f * side)) return false;
+  if (sphere_out_of_view(p, p.r * (lo_w + Eigen::Vector3f::Constant(0.5f * side)) + p.t, 0.8661f * side)) return false;
+  int lo[3], hi[3];
+  if (!near_voxels(pool.block(b), p.surface_below, lo, hi)) return false;
+  Eigen::Vector3f box_lo, box_size;
+  for (int a = 0; a < 3; ++a) {
+    out.lo[a] = static_cast<float>(coords[a] * kBlockSide + lo[a]) - kNearBoxMarginVox;
+    out.hi[a] = static_cast<float>(coords[a] * kBlockSide + hi[a]) + kNearBoxMarginVox;
+    box_lo[a] = out.lo[a] * p.voxel_m;
+    box_size[a] = (out.hi[a] - out.lo[a]) * p.voxel_m;
+  }
+  const Eigen::Vector3f c0 = p.r * box_lo + p.t;
   float zmin = 1e30f, zmax = -1e30f, u0 = 1e30f, u1 = -1e30f, v0 = 1e30f, v1 = -1e30f;
   for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3f c = c0 + p.r * (Eigen::Vector3f(k & 1, (k >> 1) & 1, (k >> 2) & 1) * side);
+    const Eigen::Vector3f c = c0 + p.r * Eigen::Vector3f(k & 1, (k >> 1) & 1, (k >> 2) & 1).cwiseProduct(box_size);
     zmin = std::min(zmin, c.z());
     zmax = std::max(zmax, c.z());
     if (c.z() > 1e-3f) {
@@ -81,17 +134,17 @@ bool project_block(const Projector& p, const Eigen::Vector3i& coords, BlockFootp
 }
 
 Projector make_projector(const PinholeCamera& cam, const Pose& camera_from_world, float voxel_m, float depth_min_m,
-                         float depth_max_m) {
+                         float depth_max_m, std::int16_t surface_below) {
   Projector p;
   p.r = camera_from_world.linear().cast<float>();
   p.t = camera_from_world.translation().cast<float>();
   set_float_intrinsics(cam, p);
   p.width = static_cast<float>(cam.width);
   p.height = static_cast<float>(cam.height);
-  // The block's voxel centres span [8b, 8b + 7] voxels, their nearest-voxel
-  // regions [8b - 0.5, 8b + 7.5]; half a voxel more of margin.
+  p.voxel_m = voxel_m;
+  p.surface_below = surface_below;
   p.block_m = voxel_m * kBlockSide;
-  p.margin_m = voxel_m;
+  p.margin_m = kNearBoxMarginVox * voxel_m;
   p.depth_min_m = depth_min_m;
   p.depth_max_m = depth_max_m;
   p.tiles_x = (cam.width + kTilePx - 1) / kTilePx;
@@ -124,7 +177,7 @@ void for_tiles(const BlockFootprint& f, int tiles_x, Fn&& fn) {
 
 void bin_blocks(const BlockPool& pool, const PinholeCamera& cam, const Pose& camera_from_world, float voxel_m,
                 float depth_min_m, float depth_max_m, std::int16_t surface_below, TileBins& bins) {
-  const Projector p = make_projector(cam, camera_from_world, voxel_m, depth_min_m, depth_max_m);
+  const Projector p = make_projector(cam, camera_from_world, voxel_m, depth_min_m, depth_max_m, surface_below);
   const std::size_t tiles = static_cast<std::size_t>(p.tiles_x) * p.tiles_y;
   const auto n = static_cast<std::ptrdiff_t>(pool.size());
   bins.footprints.resize(pool.size());
@@ -132,7 +185,7 @@ void bin_blocks(const BlockPool& pool, const PinholeCamera& cam, const Pose& cam
   parallel_for(0, n, [&](std::ptrdiff_t b) {
     BlockFootprint& f = bins.footprints[static_cast<std::size_t>(b)];
     f.visible = pool.min_tsdf(static_cast<std::int32_t>(b)) < surface_below &&
-                project_block(p, pool.coords(static_cast<std::int32_t>(b)), f);
+                project_block(p, pool, static_cast<std::int32_t>(b), f);
     if (f.visible)
       for_tiles(f, p.tiles_x, [&](std::size_t t) {
         std::atomic_ref<std::uint32_t>(bins.offsets[t + 1]).fetch_add(1, std::memory_order_relaxed);

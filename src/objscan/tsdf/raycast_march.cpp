@@ -2,7 +2,9 @@
 // skipping, Niessner et al. 2013 sec. 5): positions are in voxel units and
 // the ray parameter t is the depth along the optical axis, in metres.
 //
-// The ray starts where it enters the first box of its tile's surface blocks.
+// The ray starts where it enters the first near-surface box of its tile's
+// blocks (raycast_bins.h: the block's voxels near the surface, grown by
+// kNearBoxMarginVox), so it starts a couple of voxels in front of the surface.
 // Coarse mode: unallocated blocks and blocks of free space only (min_tsdf far
 // above 0) are crossed in one step, other voxels are read at the nearest voxel
 // and stepped over by the distance the tsdf promises. Fine mode (within
@@ -45,11 +47,12 @@ float box_exit(const Ray& ray, const Eigen::Vector3f& lo, float side) {
   return t;
 }
 
-// The depth at which the ray enters that box, or 1e30 if it misses it (slab test).
-float box_entry(const Ray& ray, const Eigen::Vector3f& lo, float side, float t_min) {
+// The depth at which the ray enters the box [lo, hi] (voxel units), or 1e30
+// if it misses it (slab test).
+float box_entry(const Ray& ray, const float* lo, const float* hi, float t_min) {
   float t0 = t_min, t1 = 1e30f;
   for (int a = 0; a < 3; ++a) {
-    const float ta = (lo[a] - ray.o[a]) * ray.inv_d[a], tb = (lo[a] + side - ray.o[a]) * ray.inv_d[a];
+    const float ta = (lo[a] - ray.o[a]) * ray.inv_d[a], tb = (hi[a] - ray.o[a]) * ray.inv_d[a];
     t0 = std::max(t0, std::min(ta, tb));
     t1 = std::min(t1, std::max(ta, tb));
   }
@@ -63,8 +66,8 @@ float block_exit(const Ray& ray, float t, int bx, int by, int bz) {
   return std::max(box_exit(ray, lo, kBlockSide), t) + 1e-3f * ray.t_per_vox;
 }
 
-// The first entry of the ray into a box of the tile's blocks (their cells and
-// a voxel of margin). The list is nearest first by the boxes' smallest depth,
+// The first entry of the ray into a near-surface box of the tile's blocks.
+// The list is nearest first by the boxes' smallest depth,
 // which bounds every entry into them: the scan stops at the first farther box.
 // Boxes whose projection misses the pixel are passed over before the slab test.
 float first_entry(const Ray& ray, const TileBlocks& tile, float t_min) {
@@ -73,8 +76,7 @@ float first_entry(const Ray& ray, const TileBlocks& tile, float t_min) {
     const BlockFootprint& f = tile.footprints[*b];
     if (f.zmin > best) break;
     if (ray.u < f.u0 || ray.u > f.u1 || ray.v < f.v0 || ray.v > f.v1) continue;  // the pixel is outside its projection
-    const Eigen::Vector3f lo = (tile.pool->coords(*b) * kBlockSide).cast<float>() - Eigen::Vector3f::Constant(1.0f);
-    best = std::min(best, box_entry(ray, lo, kBlockSide + 2.0f, t_min));
+    best = std::min(best, box_entry(ray, f.lo, f.hi, t_min));
   }
   return best;
 }

@@ -124,6 +124,7 @@ class ColorRegistrar {
   ColorRegistrar(const tracking::ColorRegistration& r, const tsdf::TsdfOptions& o) {
     options_.color_registration = r;
     options_.bilateral = false;
+    options_.compute_intensity = false;
     options_.depth_min_m = o.depth_min_m;
     options_.depth_max_m = o.depth_max_m;
   }

@@ -53,6 +53,21 @@ TEST(Preprocess, InvalidAndOutOfRangeDepthBecomesZero) {
   EXPECT_NEAR(out.intensity(3, 3), (0.299 * 100 + 0.587 * 150 + 0.114 * 200) / 255.0, 1e-5);
 }
 
+TEST(Preprocess, WithoutIntensityTheDepthIsTheSameAndNoIntensityIsLeft) {
+  RgbdFrame f = flat_frame(64, 48, 1.0f);
+  f.depth_m(7, 5) = 0.05f;
+  PreprocessOptions o;
+  PreprocessedFrame with, without;
+  preprocess(f, o, with);
+  ASSERT_FALSE(with.intensity.empty());
+  without = with;  // a reused buffer: last frame's intensity must not stay
+  o.compute_intensity = false;
+  preprocess(f, o, without);
+  EXPECT_TRUE(without.intensity.empty());
+  EXPECT_TRUE(without.depth_m == with.depth_m);
+  EXPECT_TRUE(without.depth_filtered_m == with.depth_filtered_m);
+}
+
 TEST(Preprocess, BilateralFilterReducesNoiseAndKeepsDepthEdges) {
   // Left half at 1 m, right half at 1.5 m, both with 5 mm Gaussian noise.
   const int w = 128, h = 96;

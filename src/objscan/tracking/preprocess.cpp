@@ -110,11 +110,14 @@ void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const Preproce
   const ColorRegistration& reg = options.color_registration;
   if (reg.enabled && !in.color.empty()) {
     register_color(out.depth_m, in.color, camera, reg, out.color);
-    to_intensity(out.color, out.intensity);
+    if (options.compute_intensity) to_intensity(out.color, out.intensity);
+    else out.intensity = ImageF();
     return;
   }
   out.color = ImageRgb8();
-  if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h) {
+  if (!options.compute_intensity) {
+    out.intensity = ImageF();
+  } else if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h) {
     if (reg.enabled) register_intensity(out.depth_m, in.intensity, camera, reg, out.intensity);
     else out.intensity = in.intensity;
   } else if (!in.color.empty()) {

@@ -25,6 +25,9 @@ struct PreprocessOptions {
   // Resample colour onto the depth image's grid (color_registration.h), for
   // sensors that do not register colour to depth themselves; off by default.
   ColorRegistration color_registration;
+  // Fill PreprocessedFrame::intensity (odometry's photometric term); off for
+  // callers that only want the gated depth and registered colour.
+  bool compute_intensity = true;
 
   // Throws InvalidArgument naming the field for unusable values.
   void check() const;
@@ -34,7 +37,7 @@ struct PreprocessOptions {
 struct PreprocessedFrame {
   ImageF depth_m;           // gated depth (0 = invalid): what the TSDF integrates
   ImageF depth_filtered_m;  // gated and bilateral-filtered: what odometry uses
-  ImageF intensity;         // [0, 1], from colour if the frame has none (registered to depth)
+  ImageF intensity;         // [0, 1], from colour if the frame has none (registered to depth); empty without compute_intensity
   ImageRgb8 color;          // the registered colour, only with color_registration (else empty)
 };
 

@@ -62,7 +62,7 @@ void prep_pixel(const PrepRow& r, int x) {
 
 // Pixels [x0, x1) (as prep_span_avx2 requires) with AVX2 where the CPU has
 // it; returns the first pixel not done (x0 without AVX2).
-int prep_span_fast(const PrepRow& r, int x0, int x1) {
+int prep_span_fast([[maybe_unused]] const PrepRow& r, int x0, [[maybe_unused]] int x1) {
 #if defined(OBJSCAN_TSDF_AVX2)
   if (r.options.use_avx2 && x1 > x0 && cpu_has_avx2()) {
     prep_span_avx2(r, x0, x1);

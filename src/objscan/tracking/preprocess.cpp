@@ -45,6 +45,24 @@ Window make_window(const PreprocessOptions& o, int width) {
   return w;
 }
 
+// out.intensity: from the registered colour where there is one, else from
+// the frame's own intensity (registered where asked), else from its colour,
+// else zeros.
+void fill_intensity(const RgbdFrame& in, const PinholeCamera& camera, const ColorRegistration& reg,
+                    PreprocessedFrame& out) {
+  const int w = in.depth_m.width(), h = in.depth_m.height();
+  if (!out.color.empty()) {
+    to_intensity(out.color, out.intensity);
+  } else if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h) {
+    if (reg.enabled) register_intensity(out.depth_m, in.intensity, camera, reg, out.intensity);
+    else out.intensity = in.intensity;
+  } else if (!in.color.empty()) {
+    to_intensity(in.color, out.intensity);
+  } else {
+    out.intensity.resize(w, h, 0.0f);
+  }
+}
+
 }  // namespace
 
 // Rows and columns within `radius` of the border take the general path
@@ -108,23 +126,14 @@ void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const Preproce
   else
     out.depth_filtered_m = out.depth_m;
   const ColorRegistration& reg = options.color_registration;
-  if (reg.enabled && !in.color.empty()) {
+  if (reg.enabled && !in.color.empty())
     register_color(out.depth_m, in.color, camera, reg, out.color);
-    if (options.compute_intensity) to_intensity(out.color, out.intensity);
-    else out.intensity = ImageF();
-    return;
-  }
-  out.color = ImageRgb8();
-  if (!options.compute_intensity) {
+  else
+    out.color = ImageRgb8();
+  if (options.compute_intensity)
+    fill_intensity(in, camera, reg, out);
+  else
     out.intensity = ImageF();
-  } else if (!in.intensity.empty() && in.intensity.width() == w && in.intensity.height() == h) {
-    if (reg.enabled) register_intensity(out.depth_m, in.intensity, camera, reg, out.intensity);
-    else out.intensity = in.intensity;
-  } else if (!in.color.empty()) {
-    to_intensity(in.color, out.intensity);
-  } else {
-    out.intensity.resize(w, h, 0.0f);
-  }
 }
 
 }  // namespace objscan::tracking

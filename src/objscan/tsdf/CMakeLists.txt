@@ -20,12 +20,10 @@ objscan_library(tsdf
   PUBLIC_DEPS objscan::core)
 if(tsdf_avx2)
   target_compile_definitions(objscan_tsdf PRIVATE OBJSCAN_TSDF_AVX2=1)
-endif()
-# The fallbacks of a build without the AVX2 kernels (cpu_features.cpp,
-# pixel_prep.cpp without OBJSCAN_TSDF_AVX2) are compiled here too, so that
-# they keep matching their declarations: -Werror=missing-declarations stops a
-# definition that declares a new overload instead (it would not link there).
-if(tsdf_avx2)
+  # The fallbacks of a build without the AVX2 kernels (cpu_features.cpp,
+  # pixel_prep.cpp without OBJSCAN_TSDF_AVX2) are compiled here too, so that
+  # they keep matching their declarations: -Werror=missing-declarations stops
+  # a definition that declares a new overload instead (it would not link there).
   add_library(objscan_tsdf_generic_check OBJECT cpu_features.cpp pixel_prep.cpp)
   target_link_libraries(objscan_tsdf_generic_check PRIVATE objscan::core)
   target_include_directories(objscan_tsdf_generic_check PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -144,7 +144,6 @@ void TsdfVolume::raycast(const PinholeCamera& camera, const Pose& world_from_cam
     const detail::TileBlocks blocks{bins.blocks.data() + bins.offsets[t],
                                     bins.blocks.data() + bins.offsets[t + 1],
                                     bins.footprints.data(),
-                                    &pool_,
                                     bins.tile_far[t],
                                     bins.intervals.data() + 2 * std::size_t{bins.interval_offsets[t]},
                                     bins.intervals.data() + 2 * std::size_t{bins.interval_offsets[t + 1]}};

@@ -43,7 +43,6 @@ struct TileBlocks {
   const std::int32_t* first;
   const std::int32_t* last;
   const BlockFootprint* footprints;
-  const BlockPool* pool;
   float far;  // the tile's largest block depth
   const float* intervals;      // the tile's disjoint depth intervals (z0, z1 pairs), nearest first
   const float* intervals_end;

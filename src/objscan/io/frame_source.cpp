@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string>
 
 #include "objscan/core/error.h"
 #include "objscan/io/readers.h"
@@ -63,7 +64,28 @@ SourceFormat parse_source_format(std::string_view name) {
   throw InvalidArgument(fmt::format("unknown scan format \"{}\" (auto, redwood, tum, 7scenes, open3d)", name));
 }
 
+std::string FrameSelection::describe() const {
+  if (keeps_all()) return "all frames";
+  std::string range = "frames ";
+  range += first ? std::to_string(*first) : std::string("first");
+  range += "..";
+  range += last ? std::to_string(*last) : std::string("last");
+  return stride == 1 ? range : fmt::format("{}, stride {}", range, stride);
+}
+
+void FrameSelection::check() const {
+  require(stride >= 1, "frame stride {} must be at least 1", stride);
+  require(!first || !last || *first <= *last, "first frame {} is after the last frame {}", first.value_or(0),
+          last.value_or(0));
+}
+
+const FrameSelection& FrameSource::selection() const {
+  static const FrameSelection kAll;
+  return kAll;
+}
+
 void SourceOptions::check() const {
+  frames.check();
   require(!(camera && intrinsics_file), "give intrinsics either as values or as a file, not both");
   if (camera) camera->check();
   require(!depth_scale_per_m || (std::isfinite(*depth_scale_per_m) && *depth_scale_per_m > 0),
@@ -75,11 +97,18 @@ void SourceOptions::check() const {
 }
 
 std::unique_ptr<FrameSource> open_frame_source(const fs::path& path, const SourceOptions& options) {
+  try {
+    options.frames.check();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(fmt::format("{}: {}", path.string(), e.what()));
+  }
   options.check();
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw_for_file<IoError>(path.string(), "no such file or folder");
   detail::Sequence seq = fs::is_directory(st) ? read_folder(path, options) : read_scan_file(path, options);
+  // Before finish_sequence, so that even the size probe reads a selected frame.
+  detail::select_frames(seq, options.frames);
   detail::finish_sequence(seq, options);
   return std::make_unique<detail::SequenceSource>(std::move(seq), options);
 }

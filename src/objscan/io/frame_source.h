@@ -52,6 +52,22 @@ enum class SourceFormat { kAuto, kRedwood, kTum, kSevenScenes, kOpen3d };
 // "auto", "redwood", "tum", "7scenes", "open3d"; InvalidArgument otherwise.
 SourceFormat parse_source_format(std::string_view name);
 
+// Which of a scan's frames a source visits (--stride, --first, --last): the
+// frames whose own number (RgbdFrame::index, as the reader gives it) is in
+// [first, last], then every stride-th of those by position, starting with the
+// first. Frames keep their index and timestamp; skipped ones are never decoded.
+struct FrameSelection {
+  std::int64_t stride = 1;            // keep every stride-th frame of the range (1 = all)
+  std::optional<std::int64_t> first;  // lowest frame number kept, inclusive (none: from the scan's first)
+  std::optional<std::int64_t> last;   // highest frame number kept, inclusive (none: to the scan's last)
+  // True if every frame is kept (stride 1, no bounds).
+  bool keeps_all() const { return stride == 1 && !first && !last; }
+  // "frames 10..20, stride 3", "frames first..20" or "all frames", for messages.
+  std::string describe() const;
+  // Throws InvalidArgument if stride < 1 or first > last.
+  void check() const;
+};
+
 struct SourceOptions {
   SourceFormat format = SourceFormat::kAuto;  // the layout to read; kAuto tells it from the path
   std::optional<PinholeCamera> camera;  // intrinsics override: fx, fy, cx, cy (size from the images)
@@ -62,8 +78,10 @@ struct SourceOptions {
   double tum_gt_max_gap_s = 0.1;  // TUM: interpolate ground truth between poses at most this far apart
   bool load_ground_truth = true;  // set RgbdFrame::world_from_camera_gt where the layout has it
   bool compute_intensity = true;  // fill RgbdFrame::intensity from the colour
+  FrameSelection frames;          // the subset of frames to visit (default: all)
   // Throws InvalidArgument on unusable values (both camera and intrinsics_file set,
-  // a non-positive scale or tolerance, a camera that fails PinholeCamera::check()).
+  // a non-positive scale or tolerance, a camera that fails PinholeCamera::check(),
+  // a bad frame selection).
   void check() const;
 };
 
@@ -81,8 +99,11 @@ class FrameSource {
   virtual const std::string& camera_origin() const = 0;
   // Raw depth units per metre in use.
   virtual double depth_scale_per_m() const = 0;
-  // The number of frames next() will visit (bad ones included), if known.
+  // The number of frames next() will visit (bad ones included, only those
+  // selected), if known.
   virtual std::optional<std::size_t> frame_count() const = 0;
+  // The frame selection in force (SourceOptions::frames); all frames by default.
+  virtual const FrameSelection& selection() const;
   // Whether frames carry capture times (else timestamp_s is 0).
   virtual bool has_timestamps() const = 0;
   // Whether frames carry world_from_camera_gt (some may still lack it).
@@ -105,7 +126,10 @@ class FrameSource {
 // Opens the sequence at `path` (options.check() is called). Throws IoError
 // when the path is missing or unreadable, FormatError naming the path and
 // the expected layouts when it holds no scan, or when a file the layout
-// needs (intrinsics, lists, trajectories) is malformed.
+// needs (intrinsics, lists, trajectories) is malformed. options.frames is
+// applied to the listed frames before anything is decoded (every layout
+// lists its frames from file names first): InvalidArgument naming the path
+// for a bad selection, FormatError naming it when no frame is selected.
 std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path,
                                                const SourceOptions& options = {});
 

@@ -63,7 +63,7 @@ void note_order(ScanSummary& s, const RgbdFrame& f, std::size_t max_listed) {
     s.first_index = f.index;
     s.first_timestamp_s = f.timestamp_s;
   } else {
-    for (std::int64_t n = s.last_index + 1; n < f.index; ++n, ++s.missing_count)
+    for (std::int64_t n = s.last_index + 1; s.missing_counted && n < f.index; ++n, ++s.missing_count)
       if (s.missing.size() < max_listed) s.missing.push_back(n);
     if (s.has_timestamps && !(f.timestamp_s > s.last_timestamp_s)) {
       ++s.out_of_order_count;
@@ -81,6 +81,8 @@ void fill_header(ScanSummary& s, const FrameSource& source) {
   s.camera_origin = source.camera_origin();
   s.depth_scale_per_m = source.depth_scale_per_m();
   s.frames_listed = source.frame_count();
+  s.selection = source.selection();
+  s.missing_counted = s.selection.stride == 1;
   s.has_timestamps = source.has_timestamps();
 }
 

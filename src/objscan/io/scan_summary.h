@@ -32,14 +32,16 @@ struct ScanSummary {
   PinholeCamera camera;
   std::string camera_origin;
   double depth_scale_per_m = 0.0;
-  std::optional<std::size_t> frames_listed;  // FrameSource::frame_count()
+  std::optional<std::size_t> frames_listed;  // FrameSource::frame_count() (the selected frames)
+  FrameSelection selection;                  // FrameSource::selection(): which of the scan's frames were read
   std::size_t frames_read = 0;   // frames visited (ok + bad)
   std::size_t frames_ok = 0;
   std::size_t frames_bad = 0;
   std::vector<std::string> bad_messages;  // the first max_listed
   std::size_t frames_with_ground_truth = 0;
   std::int64_t first_index = 0, last_index = 0;
-  std::size_t missing_count = 0;           // frame numbers absent between first and last
+  bool missing_counted = true;             // false under a stride > 1, whose gaps are no loss
+  std::size_t missing_count = 0;           // frame numbers absent between first and last (if counted)
   std::vector<std::int64_t> missing;       // the first max_listed of them
   bool has_timestamps = false;
   double first_timestamp_s = 0.0, last_timestamp_s = 0.0;

@@ -84,6 +84,23 @@ void set_camera_size(Sequence& seq, int width, int height) {
 
 }  // namespace
 
+void select_frames(Sequence& seq, const FrameSelection& selection) {
+  selection.check();
+  seq.selection = selection;
+  if (selection.keeps_all() || seq.frames.empty()) return;  // an empty scan fails in finish_sequence
+  const std::int64_t scan_first = seq.frames.front().index, scan_last = seq.frames.back().index;
+  std::vector<FrameEntry> kept;
+  std::int64_t position = 0;  // among the frames in [first, last]
+  for (FrameEntry& e : seq.frames) {
+    if ((selection.first && e.index < *selection.first) || (selection.last && e.index > *selection.last)) continue;
+    if (position++ % selection.stride == 0) kept.push_back(std::move(e));
+  }
+  if (kept.empty())
+    throw_for_file(seq.path.string(), "no frame selected ({}): the {} scan's frames are numbered {}..{}",
+                   selection.describe(), seq.format_name, scan_first, scan_last);
+  seq.frames = std::move(kept);
+}
+
 void finish_sequence(Sequence& seq, const SourceOptions& options) {
   apply_intrinsics(seq, options);
   apply_depth(seq, options);

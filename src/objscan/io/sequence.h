@@ -40,7 +40,14 @@ struct Sequence {
   bool has_timestamps = false;
   bool has_ground_truth = false;
   bool color_registered = true; // FrameSource::color_registered()
+  FrameSelection selection;     // applied by select_frames (FrameSource::selection())
 };
+
+// Keeps the frames `selection` names (frame_source.h, FrameSelection) and
+// records it in seq.selection. Only the list changes: no file is read, so
+// skipped frames cost nothing in any layout. Throws FormatError naming the
+// scan if no frame is selected.
+void select_frames(Sequence& seq, const FrameSelection& selection);
 
 // Applies the options (intrinsics, depth scale, invalid values, ground truth
 // off) and reads the size of the first depth image: the camera's size. Throws
@@ -58,6 +65,7 @@ class SequenceSource final : public FrameSource {
   const std::string& camera_origin() const override { return seq_.camera_origin; }
   double depth_scale_per_m() const override { return seq_.depth.depth_scale_per_m; }
   std::optional<std::size_t> frame_count() const override { return seq_.frames.size(); }
+  const FrameSelection& selection() const override { return seq_.selection; }
   bool has_timestamps() const override { return seq_.has_timestamps; }
   bool has_ground_truth() const override { return seq_.has_ground_truth; }
   bool color_registered() const override { return seq_.color_registered; }

@@ -117,7 +117,11 @@ void run(const SynthArgs& a) {
   }
   progress.update(sequence.size(), "zipping");
   const fs::path gt_tum = io::redwood_sidecar(zip, ".gt.txt");
-  io::write_tum_trajectory(gt_tum, path);
+  // The zip's frame numbers (the writer counts from first_frame_number), as in .gt.log.
+  Trajectory gt = path;
+  for (std::size_t i = 0; i < gt.size(); ++i)
+    gt[i].index = io::RedwoodWriterOptions{}.first_frame_number + static_cast<std::int64_t>(i);
+  io::write_tum_trajectory(gt_tum, gt);
   write_file_atomic(io::redwood_sidecar(zip, ".synth.json"),
                     report(a, path_options, noise, camera).dump(2) + "\n");
   writer.close();

@@ -68,6 +68,24 @@ TEST(GroundTruth, ReadsTheGroundTruthOfARedwoodScan) {
   }
 }
 
+// A TUM sequence's ground truth at its frames: the frames' numbers and times,
+// so that a .log estimate (frame numbers) pairs with it as a TUM one does.
+TEST(GroundTruth, TumSequenceGivesEachFrameItsNumberAndTime) {
+  const fs::path tum = ::objscan::testing::fixtures_dir() / "io" / "tum_tiny";
+  const Trajectory t = read_trajectory_or_scan(tum);  // 16x12 images: intrinsics do not matter here
+  ASSERT_EQ(t.size(), 3u);
+  const double t0 = 1305031102.0;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(t[k].index, k);
+    EXPECT_NEAR(t[k].timestamp_s, t0 + 0.1 + k / 30.0, 1e-6);  // the colour images' times
+    EXPECT_NEAR(t[k].world_from_camera.translation().x(), 0.1 + k / 30.0, 1e-5);  // groundtruth.txt: x = t - t0
+  }
+  // The file itself: its poses as they are, numbered by position.
+  const Trajectory raw = read_trajectory_or_scan(tum / "groundtruth.txt");
+  EXPECT_GT(raw.size(), 3u);
+  EXPECT_EQ(raw[1].index, 1);
+}
+
 TEST(GroundTruthShared, ReadsSevenScenesFolder) {
   OBJSCAN_REQUIRE_SHARED(dir, "7scenes-redkitchen");
   const Trajectory t = read_trajectory_or_scan(dir);

@@ -1,5 +1,7 @@
 #include "objscan/eval/report.h"
 
+#include <string>
+
 #include "eval_fixtures.h"
 #include "objscan/eval/svg_plot.h"
 #include "testing/testing.h"
@@ -34,6 +36,8 @@ TEST(Report, TrajectoryJsonTextAndSvg) {
   EXPECT_EQ(count(svg, "<polyline"), 3u);  // gt, estimate, error over time
   EXPECT_EQ(count(svg, "<text"), count(svg, "</text>"));
   EXPECT_THAT(svg, HasSubstr("top view (x-z)"));  // the path extends least along y
+  EXPECT_THAT(format_report(e), HasSubstr("matched frames: ground truth 0..199, estimate 0..199; 200 pairs"));
+  EXPECT_EQ(j["matched_frames"]["same_index"], 200);
 }
 
 TEST(Report, MeshJsonAndText) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -59,8 +60,10 @@ TEST(SynthCli, WritesARedwoodScanWithItsGroundTruth) {
   const SequenceRenderer expected(make_scene("tabletop"), path, source->camera(), NoiseOptions::carmine(),
                                   {}, 3);
   RgbdFrame frame;
+  std::vector<std::int64_t> numbers;
   for (std::size_t i = 0; i < 6; ++i) {
     ASSERT_EQ(source->next(frame), io::FrameStatus::kOk) << source->message();
+    numbers.push_back(frame.index);
     ASSERT_TRUE(frame.world_from_camera_gt);
     EXPECT_THAT(*frame.world_from_camera_gt,
                 objscan::testing::PoseNear(path[i].world_from_camera, 1e-6, 1e-6));
@@ -71,8 +74,10 @@ TEST(SynthCli, WritesARedwoodScanWithItsGroundTruth) {
   }
   const Trajectory tum = io::read_tum_trajectory(dir / "a.gt.txt");
   ASSERT_EQ(tum.size(), 6u);
-  for (std::size_t i = 0; i < 6; ++i)
+  for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_THAT(tum[i].world_from_camera, objscan::testing::PoseNear(path[i].world_from_camera, 1e-6, 1e-6));
+    EXPECT_EQ(tum[i].index, numbers[i]);  // the zip's frame numbers (from 1), as .gt.log's ids
+  }
 }
 
 TEST(SynthCli, SameArgumentsSameBytes) {

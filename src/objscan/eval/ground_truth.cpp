@@ -49,10 +49,19 @@ fs::path single_sequence(const fs::path& folder) {
   return n == 1 ? found : fs::path();
 }
 
-// Ground truth carried by the frames of any scan the frame readers open.
+// A TUM RGB-D sequence (its frame lists), not a folder holding only groundtruth.txt.
+bool is_tum_scan(const fs::path& folder) {
+  return fs::is_regular_file(folder / "associations.txt") ||
+         (fs::is_regular_file(folder / "rgb.txt") && fs::is_regular_file(folder / "depth.txt"));
+}
+
+// Ground truth carried by the frames of any scan the frame readers open:
+// each pose with its frame's index and timestamp, so that an estimate pairs
+// with it by either. Poses and names only: no image is decoded.
 Trajectory read_frame_ground_truth(const fs::path& path) {
   io::SourceOptions options;
   options.compute_intensity = false;
+  options.read_images = false;
   const auto source = io::open_frame_source(path, options);
   if (!source->has_ground_truth())
     throw_for_file(path.string(), "the scan ({}) carries no ground-truth poses", source->format_name());
@@ -84,6 +93,10 @@ Trajectory read_trajectory_or_scan(const fs::path& path) {
     if (path.extension() == ".zip") return read_frame_ground_truth(path);
     return io::read_trajectory(path);
   }
+  // A TUM sequence: groundtruth.txt at its frames' times (io's TUM reader
+  // interpolates it), which gives the poses the frames' numbers too, so a
+  // .log estimate (frame numbers, no time) pairs as well as a TUM one.
+  if (is_tum_scan(path)) return read_frame_ground_truth(path);
   if (fs::is_regular_file(path / "groundtruth.txt")) return io::read_tum_trajectory(path / "groundtruth.txt");
   if (!pose_files(path).empty()) return read_pose_folder(path);
   if (const fs::path seq = single_sequence(path); !seq.empty() && !pose_files(seq).empty())

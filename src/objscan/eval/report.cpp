@@ -43,6 +43,10 @@ nlohmann::json to_json(const TrajectoryEvaluation& e) {
   return {{"gt_poses", e.gt_poses},
           {"est_poses", e.est_poses},
           {"matched", e.pairs.size()},
+          {"matched_frames",
+           {{"gt", {e.matched_frames.gt_first, e.matched_frames.gt_last}},
+            {"est", {e.matched_frames.est_first, e.matched_frames.est_last}},
+            {"same_index", e.matched_frames.same_index}}},
           {"association",
            {{"method", to_string(e.association_used)},
             {"max_difference_s", o.association.max_difference_s},
@@ -74,6 +78,12 @@ std::string format_report(const TrajectoryEvaluation& e) {
   const TrajectoryEvalOptions& o = e.options;
   std::string s = fmt::format("poses: {} ground truth, {} estimate, {} matched ({})\n", e.gt_poses, e.est_poses,
                               e.pairs.size(), to_string(e.association_used));
+  // Files of other tools number their poses by position, not by frame: the
+  // line would only alarm there.
+  const MatchedFrames& f = e.matched_frames;
+  if (f.same_index > 0 || e.association_used == Association::kIndex)
+    s += fmt::format("matched frames: ground truth {}..{}, estimate {}..{}; {} pairs of the same frame number\n",
+                     f.gt_first, f.gt_last, f.est_first, f.est_last, f.same_index);
   s += fmt::format("alignment: {} (scale {:.6f})\n", to_string(o.alignment), e.gt_from_est.scale);
   s += "ATE translation: " + stats_line(e.ate_m, 100.0, "cm") + "\n";
   s += fmt::format("RPE over {} {}: {} pairs\n", o.rpe.delta, to_string(o.rpe.unit), e.rpe.pairs);

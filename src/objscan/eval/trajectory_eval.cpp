@@ -27,6 +27,16 @@ std::string describe(const Trajectory& t, Association a) {
                                     describe(gt, used), describe(est, used)));
 }
 
+MatchedFrames matched_frames(const Trajectory& gt, const Trajectory& est, const std::vector<PosePair>& pairs) {
+  MatchedFrames m;
+  m.gt_first = gt[pairs.front().gt].index;
+  m.gt_last = gt[pairs.back().gt].index;
+  m.est_first = est[pairs.front().est].index;
+  m.est_last = est[pairs.back().est].index;
+  for (const PosePair& p : pairs) m.same_index += gt[p.gt].index == est[p.est].index;
+  return m;
+}
+
 }  // namespace
 
 void TrajectoryEvalOptions::check() const {
@@ -44,6 +54,7 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& gt, const Trajectory&
   r.association_used = resolve_association(gt, est, o.association.method);
   r.pairs = associate(gt, est, o.association);
   if (r.pairs.empty()) no_common_poses(gt, est, o, r.association_used);
+  r.matched_frames = matched_frames(gt, est, r.pairs);
 
   std::vector<Eigen::Vector3d> gt_pos, est_pos;
   for (const PosePair& p : r.pairs) {

@@ -23,12 +23,23 @@ struct TrajectoryEvalOptions {
   void check() const;
 };
 
+// Which frames the pairs compare: the frame numbers (StampedPose::index) of
+// the first and last matched pose of each trajectory, and how many pairs
+// join poses of the same number (all of them when both sides carry the
+// scan's frame numbers and the association is right).
+struct MatchedFrames {
+  std::int64_t gt_first = 0, gt_last = 0;
+  std::int64_t est_first = 0, est_last = 0;
+  std::size_t same_index = 0;
+};
+
 struct TrajectoryEvaluation {
   TrajectoryEvalOptions options;     // as given
   Association association_used = Association::kTimestamp;  // kAuto resolved
   std::size_t gt_poses = 0;          // poses in the ground truth
   std::size_t est_poses = 0;         // poses in the estimate
   std::vector<PosePair> pairs;       // matched poses, in time order
+  MatchedFrames matched_frames;      // their frame numbers
   Sim3 gt_from_est;                  // the alignment applied to the estimate
   ErrorStats ate_m;                  // absolute trajectory error (translation), metres
   std::vector<double> ate_errors_m;  // per pair, same order as pairs

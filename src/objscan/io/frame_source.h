@@ -78,6 +78,7 @@ struct SourceOptions {
   double tum_gt_max_gap_s = 0.1;  // TUM: interpolate ground truth between poses at most this far apart
   bool load_ground_truth = true;  // set RgbdFrame::world_from_camera_gt where the layout has it
   bool compute_intensity = true;  // fill RgbdFrame::intensity from the colour
+  bool read_images = true;        // false: next() sets index, timestamp and ground truth only (a scan's poses)
   FrameSelection frames;          // the subset of frames to visit (default: all)
   // Throws InvalidArgument on unusable values (both camera and intrinsics_file set,
   // a non-positive scale or tolerance, a camera that fails PinholeCamera::check(),

@@ -106,11 +106,17 @@ void finish_sequence(Sequence& seq, const SourceOptions& options) {
   apply_depth(seq, options);
   if (!options.load_ground_truth) drop_ground_truth(seq);
   const PngInfo info = first_depth_size(seq);
+  if (!options.read_images) {
+    // Poses only: intrinsics that do not fit the images harm nobody here.
+    seq.camera.width = info.width;
+    seq.camera.height = info.height;
+    return;
+  }
   set_camera_size(seq, info.width, info.height);
 }
 
 SequenceSource::SequenceSource(Sequence seq, const SourceOptions& options)
-    : seq_(std::move(seq)), compute_intensity_(options.compute_intensity) {}
+    : seq_(std::move(seq)), compute_intensity_(options.compute_intensity), read_images_(options.read_images) {}
 
 FrameStatus SequenceSource::bad(std::string message) {
   message_ = std::move(message);
@@ -131,7 +137,10 @@ FrameStatus SequenceSource::next(RgbdFrame& frame) {
     return bad(fmt::format("{}: frame {} has depth but no colour image", seq_.store->describe(e.depth),
                            e.index));
   try {
-    decode(e, frame);
+    if (read_images_)
+      decode(e, frame);
+    else if (!e.pose_file.empty())
+      frame.world_from_camera_gt = read_matrix_pose(e.pose_file);
   } catch (const Error& err) {
     return bad(err.what());
   }

@@ -52,7 +52,7 @@ void select_frames(Sequence& seq, const FrameSelection& selection);
 // Applies the options (intrinsics, depth scale, invalid values, ground truth
 // off) and reads the size of the first depth image: the camera's size. Throws
 // FormatError if the sequence has no frame with depth, or if the intrinsics
-// are for another image size.
+// are for another image size (unless options.read_images is false).
 void finish_sequence(Sequence& seq, const SourceOptions& options);
 
 class SequenceSource final : public FrameSource {
@@ -79,6 +79,7 @@ class SequenceSource final : public FrameSource {
 
   Sequence seq_;
   bool compute_intensity_;
+  bool read_images_;
   std::size_t next_ = 0;
   std::string message_;
   Bytes bytes_;      // the file being decoded (reused)

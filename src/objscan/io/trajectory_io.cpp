@@ -70,6 +70,21 @@ Eigen::Matrix4d read_matrix_rows(const fs::path& path, LineReader& reader) {
 // shortest round-trip representation).
 std::string num(double x) { return fmt::format("{}", x); }
 
+// The TUM columns have no room for a frame number, so objscan writes it as a
+// comment line before each pose: "# frame 500". TUM's tools (associate.py,
+// evaluate_ate.py, evo) skip '#' lines; our reader gives the pose that index.
+constexpr std::string_view kFrameComment = "# frame ";
+
+// True for a "# frame N" line, with n = N; false for any other comment (n untouched).
+bool frame_comment(std::string_view line, std::int64_t& n) {
+  if (!line.starts_with(kFrameComment)) return false;
+  const auto fields = detail::split_fields(line.substr(kFrameComment.size()));
+  std::int64_t value = 0;
+  if (fields.size() != 1 || !detail::parse_integer(fields[0], value)) return false;
+  n = value;
+  return true;
+}
+
 }  // namespace
 
 // The poses of a text trajectory: parse(reader, line, count) turns each
@@ -89,22 +104,46 @@ Trajectory read_poses(const fs::path& path, const char* what, Parse parse) {
 }
 
 Trajectory read_tum_trajectory(const fs::path& path) {
-  return read_poses(path, "TUM", [&](LineReader& reader, std::string_view line, std::size_t count) {
+  const std::string text = read_file(path);
+  LineReader reader(text);
+  Trajectory traj;
+  // A plain flag and value, not std::optional: GCC 12 warns (maybe-uninitialized) on the optional here.
+  bool have_frame = false;  // a "# frame N" line not yet followed by its pose
+  std::int64_t frame = 0;   // its N
+  std::size_t named = 0;    // poses that had one
+  std::string_view line;
+  while (reader.next(line)) {
+    if (detail::is_blank_or_comment(line)) {
+      have_frame = frame_comment(line, frame) || have_frame;
+      continue;
+    }
     StampedPose p = parse_tum_line(path, reader.line_number(), line);
-    p.index = static_cast<std::int64_t>(count);
-    return p;
-  });
+    // All poses named, or none: a mix would pair frame numbers with positions.
+    if (have_frame != (named == traj.size()) && !traj.empty())
+      throw_at_line(path, reader.line_number(), "{}: every pose needs a \"{}N\" line before it, or none",
+                    have_frame ? "this pose has a frame number but earlier ones have none"
+                               : "this pose has no frame number but earlier ones have",
+                    kFrameComment);
+    p.index = have_frame ? frame : static_cast<std::int64_t>(traj.size());
+    named += have_frame;
+    have_frame = false;
+    traj.push_back(p);
+  }
+  if (traj.empty()) throw_for_file(path.string(), "no poses (empty TUM trajectory)");
+  return traj;
 }
 
 void write_tum_trajectory(const fs::path& path, const Trajectory& traj) {
   AtomicFile f(path);
   auto& out = f.stream();
-  out << "# timestamp tx ty tz qx qy qz qw\n";
+  out << "# timestamp tx ty tz qx qy qz qw\n"
+      << "# objscan: the comment before each pose names its frame (the scan's own number); where the scan has no "
+         "capture times, the timestamp is that number\n";
   for (const StampedPose& p : traj) {
     const Eigen::Vector3d t = p.world_from_camera.translation();
     const Eigen::Quaterniond q(p.world_from_camera.rotation());
-    out << fmt::format("{} {} {} {} {} {} {} {}\n", num(p.timestamp_s), num(t.x()), num(t.y()),
-                       num(t.z()), num(q.x()), num(q.y()), num(q.z()), num(q.w()));
+    out << fmt::format("{}{}\n{} {} {} {} {} {} {} {}\n", kFrameComment, p.index, num(p.timestamp_s), num(t.x()),
+                       num(t.y()), num(t.z()), num(q.x()), num(q.y()), num(q.z()), num(q.w()));
   }
   f.commit();
 }

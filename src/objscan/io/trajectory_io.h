@@ -1,6 +1,9 @@
 // Trajectory files.
 //   TUM:      "timestamp tx ty tz qx qy qz qw" per line, '#' comments
 //             (https://cvg.cit.tum.de/data/datasets/rgbd-dataset/file_formats).
+//             objscan's writer puts "# frame N" (StampedPose::index) on the
+//             line before each pose; the reader gives such a pose index N, and
+//             the poses of other files their position (0, 1, ...).
 //   .log:     Redwood / Open3D: per pose a line "id id frame" then 4 rows of a
 //             4x4 world_from_camera matrix.
 //   7-Scenes: one 4x4 camera-to-world matrix per frame-XXXXXX.pose.txt.
@@ -17,6 +20,7 @@ namespace objscan::io {
 
 enum class TrajectoryFormat { kTum, kLog };
 
+// FormatError also if some poses have a "# frame N" line and others not.
 Trajectory read_tum_trajectory(const std::filesystem::path& path);
 void write_tum_trajectory(const std::filesystem::path& path, const Trajectory& traj);
 

@@ -4,7 +4,9 @@
 
 #include <fstream>
 #include <random>
+#include <sstream>
 
+#include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
 #include "testing/testing.h"
 
@@ -55,6 +57,53 @@ TEST(TrajectoryIo, TumRoundTripIsExact) {
     EXPECT_THAT(back[i].world_from_camera, PoseNear(traj[i].world_from_camera, 1e-12, 1e-12));
   }
   EXPECT_FALSE(fs::exists(dir / ("t.txt.tmp." + std::to_string(::getpid()))));
+}
+
+TEST(TrajectoryIo, TumCarriesTheFrameNumbersInCommentLines) {
+  const fs::path dir = testing::make_temp_dir("traj");
+  Trajectory traj = random_trajectory(4, 3);
+  const std::int64_t numbers[] = {500, 503, 507, 510};  // a scan subsampled from frame 500
+  for (std::size_t i = 0; i < traj.size(); ++i) traj[i].index = numbers[i];
+  Trajectory unstamped = traj;  // a scan without capture times: timestamp = frame number
+  for (auto& p : unstamped) p.timestamp_s = static_cast<double>(p.index);
+  for (const Trajectory* t : {&traj, &unstamped}) {
+    write_tum_trajectory(dir / "t.txt", *t);
+    const Trajectory back = read_trajectory(dir / "t.txt");
+    ASSERT_EQ(back.size(), t->size());
+    for (std::size_t i = 0; i < t->size(); ++i) {
+      EXPECT_EQ(back[i].index, numbers[i]);
+      EXPECT_EQ(back[i].timestamp_s, (*t)[i].timestamp_s);
+    }
+    // Still TUM for other tools: every line a '#' comment or 8 numbers.
+    const std::string text = read_file(dir / "t.txt");
+    std::size_t pose_lines = 0, start = 0;
+    for (std::size_t nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1) {
+      const std::string line = text.substr(start, nl - start);
+      if (line.starts_with("#")) continue;
+      ++pose_lines;
+      std::istringstream in(line);
+      double v;
+      int n = 0;
+      while (in >> v) ++n;
+      EXPECT_EQ(n, 8) << line;
+    }
+    EXPECT_EQ(pose_lines, t->size());
+    EXPECT_THAT(text, HasSubstr("# frame 507\n"));
+  }
+}
+
+TEST(TrajectoryIo, TumOfOtherToolsIsNumberedByPositionAndMixesAreErrors) {
+  const fs::path dir = testing::make_temp_dir("traj");
+  // "# frame ..." comments that are not a lone integer are other comments.
+  write_text(dir / "other.txt", "# frame rate 30 Hz\n1.0 0 0 0 0 0 0 1\n# frame: 7\n2.0 0 0 0 0 0 0 1\n");
+  const Trajectory t = read_tum_trajectory(dir / "other.txt");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].index, 0);
+  EXPECT_EQ(t[1].index, 1);
+  write_text(dir / "mix.txt", "# frame 5\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n");
+  expect_format_error([&] { read_tum_trajectory(dir / "mix.txt"); }, {"mix.txt:3:", "no frame number"});
+  write_text(dir / "mix2.txt", "1.0 0 0 0 0 0 0 1\n# frame 6\n2.0 0 0 0 0 0 0 1\n");
+  expect_format_error([&] { read_tum_trajectory(dir / "mix2.txt"); }, {"mix2.txt:3:", "earlier ones have none"});
 }
 
 TEST(TrajectoryIo, LogRoundTripIsExact) {

@@ -166,5 +166,16 @@ TEST(FrameSelection, RedwoodFolderWithStride) {
   EXPECT_THAT(v.stamps, Pointwise(DoubleNear(1e-9), std::vector<double>{0.0, 3 * 0.033366, 6 * 0.033366}));
 }
 
+TEST(FrameSelection, PosesWithoutImages) {
+  // read_images = false: numbers, stamps and ground truth, and no decoding (502 reads "ok").
+  const fs::path dir = seven_scenes_from_500("select_noimages");
+  SourceOptions o = select(1, 501, 503);
+  o.read_images = false;
+  const auto src = open_frame_source(dir, o);
+  const Visit v = visit(*src);
+  EXPECT_THAT(v.indices, ElementsAre(501, 502, 503));
+  EXPECT_THAT(v.gt_x, ElementsAre(501.0, 502.0, 503.0));
+}
+
 }  // namespace
 }  // namespace objscan::io

@@ -9,6 +9,7 @@
 #include "objscan/core/progress.h"
 #include "objscan/io/frame_source.h"
 #include "objscan/io/scan_summary.h"
+#include "objscan/pipeline/report.h"
 #include "subcommands.h"
 
 namespace objscan::cli {
@@ -25,6 +26,7 @@ struct InfoArgs {
   double depth_scale = 0;
   std::size_t max_frames = 0;
   std::size_t list = 20;
+  FrameSelectionArgs frames;
   CLI::Option* fx_opt = nullptr;
   CLI::Option* depth_scale_opt = nullptr;
 };
@@ -63,7 +65,20 @@ io::SourceOptions source_options(const InfoArgs& a) {
     o.camera = PinholeCamera{a.fx, a.fy, a.cx, a.cy, 640, 480};
   }
   if (a.depth_scale_opt->count() > 0) o.depth_scale_per_m = a.depth_scale;
+  o.frames = a.frames.selection();
   return o;
+}
+
+std::string list_numbers(const std::vector<std::int64_t>& v, std::size_t total) {
+  std::string out = fmt::format("{}", fmt::join(v, ", "));
+  if (total > v.size()) out += fmt::format(", ... ({} in all)", total);
+  return out;
+}
+
+// "none missing", "missing: 4, 7", or why gaps are not counted.
+std::string missing_text(const io::ScanSummary& s) {
+  if (!s.missing_counted) return fmt::format("missing frames not counted (stride {})", s.selection.stride);
+  return s.missing_count == 0 ? "none missing" : "missing: " + list_numbers(s.missing, s.missing_count);
 }
 
 nlohmann::json to_json(const io::ScanSummary& s) {
@@ -74,7 +89,9 @@ nlohmann::json to_json(const io::ScanSummary& s) {
   j["frames"] = {{"listed", s.frames_listed ? nlohmann::json(*s.frames_listed) : nlohmann::json()},
                  {"read", s.frames_read}, {"ok", s.frames_ok}, {"bad", s.frames_bad},
                  {"bad_messages", s.bad_messages}, {"first_index", s.first_index},
-                 {"last_index", s.last_index}, {"missing_count", s.missing_count}, {"missing", s.missing}};
+                 {"last_index", s.last_index},
+                 {"missing_count", s.missing_counted ? nlohmann::json(s.missing_count) : nlohmann::json()},
+                 {"missing", s.missing}, {"selection", pipeline::frame_selection_json(s.selection)}};
   j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy},
                  {"cx", c.cx}, {"cy", c.cy}, {"origin", s.camera_origin}};
   j["depth_scale_per_m"] = s.depth_scale_per_m;
@@ -88,20 +105,13 @@ nlohmann::json to_json(const io::ScanSummary& s) {
   return j;
 }
 
-std::string list_numbers(const std::vector<std::int64_t>& v, std::size_t total) {
-  std::string out = fmt::format("{}", fmt::join(v, ", "));
-  if (total > v.size()) out += fmt::format(", ... ({} in all)", total);
-  return out;
-}
-
 void print_text(const io::ScanSummary& s) {
   const PinholeCamera& c = s.camera;
   fmt::print("scan          {}\n", s.path);
   fmt::print("format        {}\n", s.format);
   fmt::print("frames        {} read ({} ok, {} bad)\n", s.frames_read, s.frames_ok, s.frames_bad);
-  fmt::print("frame numbers {}..{}, {}\n", s.first_index, s.last_index,
-             s.missing_count == 0 ? "none missing"
-                                  : "missing: " + list_numbers(s.missing, s.missing_count));
+  if (!s.selection.keeps_all()) fmt::print("selection     {}\n", s.selection.describe());
+  fmt::print("frame numbers {}..{}, {}\n", s.first_index, s.last_index, missing_text(s));
   fmt::print("resolution    {}x{}\n", c.width, c.height);
   fmt::print("intrinsics    fx={} fy={} cx={} cy={}  [{}]\n", c.fx, c.fy, c.cx, c.cy, s.camera_origin);
   fmt::print("depth scale   {} units per metre\n", s.depth_scale_per_m);
@@ -152,6 +162,7 @@ void add_info(CLI::App& sub) {
   cy->needs(a->fx_opt);
   a->depth_scale_opt = sub.add_option("--depth-scale", a->depth_scale, "raw depth units per metre (1000 = mm)");
   sub.add_option("--max-frames", a->max_frames, "read at most N frames (0 = all)")->capture_default_str();
+  add_frame_selection(sub, a->frames);
   sub.add_option("--list", a->list, "list at most N bad frames / missing numbers")->capture_default_str();
   sub.callback([a] { run(*a); });
 }

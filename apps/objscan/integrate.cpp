@@ -54,6 +54,7 @@ struct IntegrateArgs {
   double max_dt_s = 0.02;  // TUM poses: largest |t_frame - t_pose| of a match
   std::size_t max_frames = 0;
   int threads = 0;
+  FrameSelectionArgs frames;
 };
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
@@ -207,6 +208,7 @@ void run(const IntegrateArgs& a) {
   io::SourceOptions so;
   so.compute_intensity = false;
   so.load_ground_truth = a.poses.empty();
+  so.frames = a.frames.selection();
   const auto src = io::open_frame_source(a.scan, so);
   const std::optional<PoseLookup> lookup = pose_lookup(a, *src);
   const tracking::ColorRegistration registration = tracking::color_registration_for(a.color_camera, src->color_registered());
@@ -228,7 +230,7 @@ void run(const IntegrateArgs& a) {
       {"scan", a.scan}, {"format", src->format_name()}, {"poses", a.poses.empty() ? "scan ground truth" : a.poses},
       {"pose_matching", lookup ? std::string(lookup->rule()) : "per frame"}, {"options", options_json(a.tsdf)},
       {"color_registration", pipeline::color_registration_json(registration)},
-      {"camera", src->camera().to_string()},
+      {"camera", src->camera().to_string()}, {"selection", pipeline::frame_selection_json(src->selection())},
       {"frames", {{"integrated", t.frames}, {"skipped_no_pose", t.skipped_no_pose}, {"unreadable", t.bad_frames}}},
       {"blocks", volume.num_blocks()}, {"memory_mb", static_cast<double>(volume.memory_bytes()) / 1e6},
       {"ms_per_frame",
@@ -265,6 +267,7 @@ void add_integrate(CLI::App& sub) {
   sub.add_option("--color-camera", a->color_camera, std::string(kColorCameraHelp))->capture_default_str();
   sub.add_option("--max-dt", a->max_dt_s, "TUM poses: largest frame-pose time difference, s")->capture_default_str();
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
+  add_frame_selection(sub, a->frames);
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
   sub.callback([a] { run(*a); });
 }

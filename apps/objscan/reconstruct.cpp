@@ -42,6 +42,7 @@ struct ReconstructArgs {
   bool no_prefetch = false;
   bool no_mesh = false;
   bool anchor_gt = false;
+  FrameSelectionArgs frames;
   // --pipeline hifi (hifi/reconstruct.h)
   std::string pipeline = "fast";
   int fragment_frames = hifi::FragmentOptions{}.frames_per_fragment;
@@ -111,6 +112,7 @@ void run(const ReconstructArgs& a) {
   // Preprocessing makes the intensity from the colour (once registered,
   // where the sensor needs it): the reader need not.
   so.compute_intensity = false;
+  so.frames = a.frames.selection();
   // Bad options are reported before the scan is read.
   if (a.pipeline == "hifi")
     make_hifi_options(a, true).check();
@@ -154,6 +156,7 @@ void add_reconstruct(CLI::App& sub) {
       ->capture_default_str();
   sub.add_option("--depth-max", a->depth_max_m, "ignore depth beyond this, metres")->capture_default_str();
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
+  add_frame_selection(sub, a->frames);
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
   sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d")->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K), overriding the scan's");

@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "objscan/io/frame_source.h"
+
 namespace objscan::cli {
 
 struct Subcommand {
@@ -29,6 +31,17 @@ inline constexpr std::string_view kColorCameraHelp =
     "register colour to depth: auto (kinect1 for raw Kinect v1 scans such as 7-Scenes, else none), none (already "
     "registered), kinect1 (raw Kinect v1, e.g. 7-Scenes: f 525 px, 2.5 cm baseline) or fx,fy,cx,cy,tx,ty,tz (colour "
     "intrinsics, depth-to-colour offset m)";
+
+// --stride, --first, --last of info, integrate and reconstruct: which of the
+// scan's frames to read (io::FrameSelection; frame_selection.cpp).
+struct FrameSelectionArgs {
+  std::int64_t stride = 1;
+  std::int64_t first = 0, last = 0;  // used only if given
+  CLI::Option* first_option = nullptr;
+  CLI::Option* last_option = nullptr;
+  io::FrameSelection selection() const;
+};
+void add_frame_selection(CLI::App& sub, FrameSelectionArgs& args);
 
 // The subcommands (each defined in <name>.cpp).
 void add_version(CLI::App& sub);

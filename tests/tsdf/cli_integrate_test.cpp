@@ -71,6 +71,27 @@ TEST_F(CliIntegrate, TumPosesAreMatchedByTimestamp) {
   EXPECT_EQ(report["pose_matching"], "nearest timestamp");
 }
 
+// --stride/--first/--last: only the selected frames are fused, at their own
+// poses (the scan's, or TUM poses matched by the frames' own times).
+TEST_F(CliIntegrate, FusesTheSelectedFramesOnly) {
+  const std::string scan = (dir_ / "scan.zip").string();
+  CliRun r = objscan("integrate " + scan + " --stride 3 --first 2 --last 20 --voxel 0.01 -o " + (dir_ / "sub.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto report = nlohmann::json::parse(read_file(dir_ / "sub.report.json"));
+  EXPECT_EQ(report["frames"]["integrated"], 7);  // 2, 5, ..., 20
+  EXPECT_EQ(report["frames"]["skipped_no_pose"], 0);
+  EXPECT_EQ(report["selection"], nlohmann::json({{"stride", 3}, {"first", 2}, {"last", 20}}));
+  r = objscan("integrate " + scan + " --stride 3 --poses " + (dir_ / "scan.gt.txt").string() + " --voxel 0.01 -o " +
+              (dir_ / "sub_tum.ply").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  report = nlohmann::json::parse(read_file(dir_ / "sub_tum.report.json"));
+  EXPECT_EQ(report["frames"]["integrated"], 8);  // 1, 4, ..., 22
+  EXPECT_EQ(report["frames"]["skipped_no_pose"], 0);
+  r = objscan("integrate " + scan + " --first 30 -o " + (dir_ / "none.ply").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no frame selected"), std::string::npos) << r.out;
+}
+
 // --color-camera: auto leaves a registered scan's colour alone (synth), an
 // explicit colour camera resamples it (and the report says which).
 TEST_F(CliIntegrate, ColourIsRegisteredToDepthWhereAsked) {

@@ -6,6 +6,7 @@
 #include "objscan/hifi/fragment_io.h"
 #include "objscan/hifi/frame_cursor.h"
 #include "objscan/hifi/stages.h"
+#include "objscan/pipeline/report.h"
 
 namespace objscan::hifi::detail {
 
@@ -18,7 +19,8 @@ nlohmann::json input_json(const io::FrameSource& s) {
           {"camera_origin", s.camera_origin()},
           {"depth_scale_per_m", s.depth_scale_per_m()},
           {"frame_count", s.frame_count() ? nlohmann::json(*s.frame_count()) : nlohmann::json(nullptr)},
-          {"has_ground_truth", s.has_ground_truth()}};
+          {"has_ground_truth", s.has_ground_truth()},
+          {"frames", pipeline::frame_selection_json(s.selection())}};  // in the digest: another subset, another scan
 }
 
 std::vector<std::string> run_fragments(io::FrameSource& source, const HifiOptions& o, const fs::path& outdir,

@@ -18,6 +18,11 @@ nlohmann::json color_registration_json(const tracking::ColorRegistration& r) {
   return {{"fx", r.fx}, {"fy", r.fy}, {"cx", r.cx}, {"cy", r.cy}, {"depth_to_color_m", {t.x(), t.y(), t.z()}}};
 }
 
+nlohmann::json frame_selection_json(const io::FrameSelection& s) {
+  const auto bound = [](const std::optional<std::int64_t>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  return {{"stride", s.stride}, {"first", bound(s.first)}, {"last", bound(s.last)}};
+}
+
 nlohmann::json options_json(const ReconstructOptions& options) {
   const tracking::TrackerOptions& t = options.tracker;
   const odometry::OdometryOptions& o = t.odometry;
@@ -84,7 +89,8 @@ nlohmann::json make_report(const io::FrameSource& source, const ReconstructOptio
       {"version", options.version},
       {"input",
        {{"path", source.path().string()}, {"format", source.format_name()}, {"camera", source.camera().to_string()},
-        {"camera_origin", source.camera_origin()}, {"has_ground_truth", source.has_ground_truth()}}},
+        {"camera_origin", source.camera_origin()}, {"has_ground_truth", source.has_ground_truth()},
+        {"frames", frame_selection_json(source.selection())}}},
   };
 }
 

@@ -16,6 +16,10 @@ nlohmann::json options_json(const ReconstructOptions& options);
 // A colour registration as the reports write it: "none", or its camera and offset.
 nlohmann::json color_registration_json(const tracking::ColorRegistration& registration);
 
+// A frame selection as the reports write it (the input's "frames"):
+// {"stride": k, "first": n or null, "last": n or null}.
+nlohmann::json frame_selection_json(const io::FrameSelection& selection);
+
 // A frame the tracker rejected, for the report.
 struct Rejection {
   std::int64_t frame = 0;

@@ -53,6 +53,38 @@ TEST(CliInfo, CameraAndDepthScaleOptions) {
   EXPECT_NEAR(j["timestamps"]["duration_s"].get<double>(), 2.0 / 30.0, 1e-6);
 }
 
+// --stride/--first/--last: the facts of the subset (frames, numbers, duration).
+TEST(CliInfo, ReportsTheSelectedFrames) {
+  REQUIRE_BINARY();
+  const std::string tum = " --camera 14,14,7.5,5.5 " + io_fixture("tum_tiny").string();
+  CliRun r = run_info("--json --stride 2" + tum);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"]["listed"], 2);  // frames 0 and 2 of 0, 1, 2
+  EXPECT_EQ(j["frames"]["read"], 2);
+  EXPECT_EQ(j["frames"]["first_index"], 0);
+  EXPECT_EQ(j["frames"]["last_index"], 2);
+  EXPECT_TRUE(j["frames"]["missing_count"].is_null());  // the stride's gaps are no loss
+  EXPECT_EQ(j["frames"]["selection"], nlohmann::json({{"stride", 2}, {"first", nullptr}, {"last", nullptr}}));
+  EXPECT_NEAR(j["timestamps"]["duration_s"].get<double>(), 2.0 / 30.0, 1e-6);
+  EXPECT_NEAR(j["timestamps"]["rate_hz"].get<double>(), 15.0, 1e-3);
+  r = run_info("--json --first 1" + tum);
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"]["read"], 2);
+  EXPECT_EQ(j["frames"]["first_index"], 1);
+  EXPECT_EQ(j["frames"]["missing_count"], 0);
+  EXPECT_NEAR(j["timestamps"]["duration_s"].get<double>(), 1.0 / 30.0, 1e-6);
+  // 7-Scenes frames 0, 1, 3: the range [1, 3] misses frame 2, whatever the selection.
+  r = run_info("--first 1 --last 3 " + io_fixture("sevenscenes_tiny").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("selection     frames 1..3\n"));
+  EXPECT_THAT(r.out, ::testing::HasSubstr("frame numbers 1..3, missing: 2\n"));
+  r = run_info("--stride 0 " + io_fixture("sevenscenes_tiny").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, ::testing::HasSubstr("sevenscenes_tiny: frame stride 0 must be at least 1"));
+}
+
 TEST(CliInfo, ErrorsAreOneLineAndExitOne) {
   REQUIRE_BINARY();
   const auto p = io_fixture("bad/truncated.zip").string();

@@ -1,6 +1,8 @@
 #include "objscan/eval/report.h"
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "eval_fixtures.h"
 #include "objscan/eval/svg_plot.h"
@@ -38,6 +40,84 @@ TEST(Report, TrajectoryJsonTextAndSvg) {
   EXPECT_THAT(svg, HasSubstr("top view (x-z)"));  // the path extends least along y
   EXPECT_THAT(format_report(e), HasSubstr("matched frames: ground truth 0..199, estimate 0..199; 200 pairs"));
   EXPECT_EQ(j["matched_frames"]["same_index"], 200);
+}
+
+// The text of every <text> element, in order.
+std::vector<std::string> texts(const std::string& svg) {
+  std::vector<std::string> out;
+  for (std::size_t p = svg.find("<text"); p != std::string::npos; p = svg.find("<text", p + 1)) {
+    const std::size_t begin = svg.find('>', p) + 1;
+    out.push_back(svg.substr(begin, svg.find("</text>", begin) - begin));
+  }
+  return out;
+}
+
+// True if no element of the SVG names an attribute twice (XML forbids it:
+// a renderer refuses the whole file).
+bool attributes_unique(const std::string& svg) {
+  for (std::size_t p = svg.find('<'); p != std::string::npos; p = svg.find('<', p + 1)) {
+    const std::string tag = svg.substr(p, svg.find('>', p) - p);
+    std::vector<std::string> names;
+    for (std::size_t eq = tag.find("=\""); eq != std::string::npos; eq = tag.find("=\"", eq + 1)) {
+      const std::size_t begin = tag.rfind(' ', eq) + 1;
+      names.push_back(tag.substr(begin, eq - begin));
+      eq = tag.find('"', eq + 2);  // past the value
+    }
+    std::sort(names.begin(), names.end());
+    if (std::adjacent_find(names.begin(), names.end()) != names.end()) return false;
+  }
+  return true;
+}
+
+bool has_text(const std::vector<std::string>& t, const std::string& what) {
+  return std::find(t.begin(), t.end(), what) != t.end();
+}
+
+TEST(Report, PlotHasALegendTicksAndSecondsForTimedPoses) {
+  const Trajectory gt = testing::smooth_trajectory(300);  // 10 s at 30 Hz, stamps from 1000 s
+  Trajectory est = gt;
+  for (std::size_t i = 0; i < est.size(); ++i) est[i].world_from_camera.translation().y() += 0.002 * (i % 5);
+  const TrajectoryEvaluation e = evaluate_trajectory(gt, est);
+  const std::string svg = trajectory_plot_svg(gt, est, e);
+  const std::vector<std::string> t = texts(svg);
+  EXPECT_TRUE(attributes_unique(svg));
+  // The legend names every line's colour.
+  EXPECT_EQ(count(svg, "class=\"legend\""), 2u);
+  EXPECT_TRUE(has_text(t, "ground truth"));
+  EXPECT_TRUE(has_text(t, "estimate (se3 aligned)"));
+  EXPECT_TRUE(has_text(t, "error (estimate vs ground truth)"));
+  EXPECT_TRUE(has_text(t, "RMSE"));
+  // Time from the first matched pose in seconds: ticks 0 .. 10 s, with their values.
+  EXPECT_TRUE(has_text(t, "time (s)"));
+  EXPECT_FALSE(has_text(t, "frame"));
+  EXPECT_TRUE(has_text(t, "0")) << svg;
+  EXPECT_TRUE(has_text(t, "4"));
+  EXPECT_TRUE(has_text(t, "8"));
+  EXPECT_FALSE(has_text(t, "1000"));  // not the absolute stamps
+  // Error axis in cm, the top view's in m: x = 1.5 cos(s), s = 0 .. 3: -1.5 .. 1.5.
+  EXPECT_TRUE(has_text(t, "ATE (cm)"));
+  EXPECT_TRUE(has_text(t, "x (m)"));
+  EXPECT_TRUE(has_text(t, "z (m)"));
+  EXPECT_TRUE(has_text(t, "-1.0"));
+  EXPECT_TRUE(has_text(t, "1.0"));
+  EXPECT_TRUE(has_text(t, "0.0"));
+  EXPECT_GE(count(svg, "class=\"axes\""), 2u);
+}
+
+// Poses whose stamps are frame numbers (no capture times: .log, pose
+// folders, 7-Scenes): the axis counts frames, the scan's own numbers.
+TEST(Report, PlotCountsFramesWhenPosesHaveNoTime) {
+  Trajectory gt = testing::smooth_trajectory(300);
+  for (auto& p : gt) p.index += 500, p.timestamp_s = static_cast<double>(p.index);  // frames 500..799
+  const Trajectory est = gt;
+  const TrajectoryEvaluation e = evaluate_trajectory(gt, est);
+  ASSERT_EQ(e.association_used, Association::kIndex);
+  const std::vector<std::string> t = texts(trajectory_plot_svg(gt, est, e));
+  EXPECT_TRUE(has_text(t, "frame"));
+  EXPECT_FALSE(has_text(t, "time (s)"));
+  EXPECT_TRUE(has_text(t, "500"));
+  EXPECT_TRUE(has_text(t, "700"));
+  for (const std::string& s : t) EXPECT_FALSE(s.ends_with(" s") || s.find("(s)") != std::string::npos) << s;
 }
 
 TEST(Report, MeshJsonAndText) {

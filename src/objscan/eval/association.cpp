@@ -27,8 +27,6 @@ bool stamps_are_indices(const Trajectory& t) {
                      [](const StampedPose& p) { return p.timestamp_s == static_cast<double>(p.index); });
 }
 
-// True if the stamps are times that the TUM rule can pair.
-bool has_time(const Trajectory& t) { return has_distinct_stamps(t) && !stamps_are_indices(t); }
 
 // Positions of t sorted by timestamp, one per distinct stamp: the last pose
 // with that stamp, as a Python dict keyed by stamp keeps (associate.py's
@@ -93,6 +91,8 @@ std::vector<PosePair> associate_by_index(const Trajectory& gt, const Trajectory&
 }
 
 }  // namespace
+
+bool has_time(const Trajectory& t) { return has_distinct_stamps(t) && !stamps_are_indices(t); }
 
 void AssociationOptions::check() const {
   require(std::isfinite(max_difference_s) && max_difference_s > 0,

@@ -43,6 +43,11 @@ struct PosePair {
 std::vector<PosePair> associate(const Trajectory& gt, const Trajectory& est,
                                 const AssociationOptions& options = {});
 
+// True if the stamps of `t` are capture times that the TUM rule can pair:
+// not all equal, and not the poses' frame numbers (what formats without time
+// store as the stamp: .log, pose folders, objscan's TUM output of such scans).
+bool has_time(const Trajectory& t);
+
 // The method kAuto resolves to for these trajectories.
 Association resolve_association(const Trajectory& gt, const Trajectory& est, Association method);
 

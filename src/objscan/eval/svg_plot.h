@@ -1,7 +1,11 @@
 // An SVG picture of a trajectory evaluation, written with plain string
 // formatting: on the left the top view (the plane of the two axes along
-// which the ground truth extends most) of the ground truth and the aligned
-// estimate, on the right the ATE of every matched pose over time.
+// which the ground truth extends most, same scale on both) of the ground
+// truth and the aligned estimate, on the right the ATE of every matched pose
+// over time, with its RMSE dashed. Each panel has a legend naming its lines
+// and ticks with values on both axes. Time is in seconds from the first
+// matched pose where the poses carry capture times (has_time), else the axis
+// is the frame number.
 #pragma once
 
 #include <filesystem>

@@ -116,7 +116,7 @@ Pose floor_pose(double phi, const PathOptions& o, const Vector3d& target, const 
 Pose base_pose(const std::string& name, double s, const PathOptions& o, const Vector3d& target,
                const Phases& ph) {
   const double phi = kTwoPi * o.speed * s;
-  if (name == "orbit") return orbit_pose(phi, o, target, ph);
+  if (name == "orbit" || name == "object") return orbit_pose(phi, o, target, ph);
   if (name == "fast") {
     // Angular speed w(s) = w0 (1 + (g - 1) s): the angle is its integral.
     const double u = kTwoPi * o.speed * (s + 0.5 * (o.fast_growth - 1.0) * s * s);
@@ -155,11 +155,11 @@ void PathOptions::check() const {
   require(!target || target->allFinite(), "path options: target must be finite");
 }
 
-std::vector<std::string> path_names() { return {"orbit", "fast", "wall", "floor"}; }
+std::vector<std::string> path_names() { return {"orbit", "fast", "object", "wall", "floor"}; }
 
 std::string scene_for_path(const std::string& name) {
   if (name == "orbit" || name == "fast") return "tabletop";
-  if (name == "wall" || name == "floor") return name;
+  if (name == "object" || name == "wall" || name == "floor") return name;
   throw InvalidArgument(
       fmt::format("unknown synth path '{}' (known: {})", name, fmt::join(path_names(), ", ")));
 }

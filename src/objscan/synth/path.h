@@ -11,6 +11,9 @@
 //          from the orbit's to fast_growth times it (20x by default: from
 //          about 1.2 to 24 degrees per frame at 300 frames): tracking must
 //          break somewhere along it.
+//   object the orbit about the hanging object of make_scene("object"),
+//          looking up at it from below (height_m and distance_m as orbit):
+//          an object scan where the object is all the depth there is.
 //   wall   facing the wall of make_scene("wall") (the plane y = target.y,
 //          facing -y) from distance_m, translating along it (x) back and
 //          forth over sweep_m, speed sweeps over the frames.
@@ -64,7 +67,7 @@ struct PathOptions {
 Trajectory make_path(const std::string& name, const PathOptions& options = {});
 // The known path names.
 std::vector<std::string> path_names();
-// The scene a path is made for ("orbit", "fast" -> "tabletop"; "wall"; "floor").
+// The scene a path is made for ("orbit", "fast" -> "tabletop"; "object"; "wall"; "floor").
 std::string scene_for_path(const std::string& name);
 
 // The camera pose at eye, looking at target, with world +z up in the image

@@ -126,15 +126,80 @@ Scene wall() {
   return s;
 }
 
+// The looks of the hanging object: a model aeroplane, textured or flat.
+struct AeroplaneLook {
+  Texture fuselage, wing, tail, engine, ceiling;
+};
+
+AeroplaneLook aeroplane_look(bool textured) {
+  AeroplaneLook l;
+  if (textured) {
+    l.fuselage = Texture::make(Pattern::kStripes, {0.85f, 0.85f, 0.9f}, {0.15f, 0.2f, 0.55f}, 0.06, 31);
+    l.wing = Texture::make(Pattern::kChecker, {0.8f, 0.78f, 0.7f}, {0.55f, 0.1f, 0.1f}, 0.05, 32);
+    l.tail = Texture::make(Pattern::kNoise, {0.9f, 0.6f, 0.1f}, {0.3f, 0.15f, 0.05f}, 0.03, 33);
+    l.engine = Texture::make(Pattern::kNoise, {0.2f, 0.2f, 0.22f}, {0.7f, 0.7f, 0.75f}, 0.02, 34);
+    l.ceiling = Texture::make(Pattern::kChecker, {0.9f, 0.9f, 0.88f}, {0.6f, 0.6f, 0.58f}, 0.6, 35);
+  } else {
+    l.fuselage = Texture::flat({0.8f, 0.8f, 0.82f});
+    l.wing = Texture::flat({0.75f, 0.74f, 0.7f});
+    l.tail = Texture::flat({0.8f, 0.55f, 0.15f});
+    l.engine = Texture::flat({0.35f, 0.35f, 0.38f});
+    l.ceiling = Texture::flat({0.85f, 0.85f, 0.83f});
+  }
+  return l;
+}
+
+// A model aeroplane (1 m span, 0.8 m long) hanging at `at`, nose along
+// world +x rotated by yaw: fuselage, nose, wings with two engines, tail
+// plane and fin. Parts overlap by a few millimetres (no coplanar faces).
+void add_aeroplane(Scene& s, const Vector3d& at, double yaw_rad, const AeroplaneLook& look) {
+  const Pose world_from_plane = placed(at, yaw_rad);
+  const auto part = [&](const Vector3d& t) { return world_from_plane * placed(t, 0.0); };
+  // A cylinder's axis is its local z: turned onto the plane's x.
+  const auto along_x = [&](const Vector3d& t) {
+    Pose T = part(t);
+    T.linear() = T.linear() * Eigen::AngleAxisd(kPi / 2, Vector3d::UnitY()).toRotationMatrix();
+    return T;
+  };
+  std::vector<Primitive> parts;
+  parts.push_back(Primitive::cylinder(along_x({0.0, 0.0, 0.0}), 0.06, 0.36, look.fuselage));
+  parts.push_back(Primitive::sphere(world_from_plane * Vector3d(0.355, 0.0, 0.0), 0.059, look.fuselage));
+  parts.push_back(Primitive::box(part({0.04, 0.0, -0.02}), {0.11, 0.5, 0.014}, look.wing));
+  for (const double y : {-0.24, 0.24})
+    parts.push_back(Primitive::cylinder(along_x({0.07, y, -0.055}), 0.04, 0.1, look.engine));
+  parts.push_back(Primitive::box(part({-0.31, 0.0, 0.01}), {0.06, 0.18, 0.01}, look.tail));
+  parts.push_back(Primitive::box(part({-0.31, 0.0, 0.1}), {0.07, 0.008, 0.09}, look.tail));
+  s.add_composite(parts);
+}
+
+// The hanging object: the aeroplane at 1.5 m under a ceiling at 4.5 m (3 m
+// above it, beyond the tracker's 3 m depth range from wherever the "object"
+// path's camera is), and nothing else: the object is all there is to track.
+Scene hanging_object(const std::string& name, bool textured) {
+  const Vector3d at(0.0, 0.0, 1.5);
+  Scene s(name, at);
+  const AeroplaneLook look = aeroplane_look(textured);
+  Pose ceiling = Pose::Identity();  // local +z (outward) = world -z
+  ceiling.linear() = Eigen::AngleAxisd(kPi, Vector3d::UnitX()).toRotationMatrix();
+  ceiling.translation() = Vector3d(0.0, 0.0, 4.5);
+  s.add(Primitive::plane(ceiling, look.ceiling));
+  add_aeroplane(s, at, 0.4, look);
+  return s;
+}
+
 }  // namespace
 
-std::vector<std::string> scene_names() { return {"tabletop", "textureless", "floor", "wall"}; }
+std::vector<std::string> scene_names() {
+  return {"tabletop", "textureless", "floor", "wall", "object", "object-textureless"};
+}
 
 Scene make_scene(const std::string& name) {
   if (name == "tabletop") return tabletop(name, textured_look());
   if (name == "textureless") return tabletop(name, flat_look());
   if (name == "floor") return floor_only();
   if (name == "wall") return wall();
+  if (name == "object") return hanging_object(name, true);
+  if (name == "object-textureless") return hanging_object(name, false);
   throw InvalidArgument(
       fmt::format("unknown synth scene '{}' (known: {})", name, fmt::join(scene_names(), ", ")));
 }

@@ -16,6 +16,13 @@
 //                (ambient only): the image is constant, so photometric
 //                odometry has nothing, while the relief constrains ICP.
 //                center() = (0, 1, 1).
+//   object       an object scan's conditions (issue 19): a model aeroplane
+//                (1 m span, fuselage, wings, engines, tail; textured) hanging
+//                at 1.5 m under a textured ceiling at 4.5 m, nothing else.
+//                Seen from the "object" path the aeroplane fills ~15% of the
+//                image and the ceiling lies beyond a 3 m depth range.
+//                center() = (0, 0, 1.5).
+//   object-textureless  the same with one flat colour per part.
 #pragma once
 
 #include <string>

@@ -36,6 +36,9 @@ struct ReconstructArgs {
   double depth_max_m = 3.0;
   double lambda_rgbd = odometry::OdometryOptions{}.lambda_rgbd;
   double model_scale = tracking::TrackerOptions{}.model_scale;
+  double fps = 0.0;  // frames per second of a scan without timestamps (0: assume tracking::kAssumedFrameRateHz)
+  double recovery_s = tracking::TrackerOptions{}.recovery_s;
+  bool no_relocalise = false;
   std::size_t max_frames = 0;
   int threads = 0;
   bool json = false;
@@ -63,6 +66,9 @@ pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_r
   t.tsdf.voxel_size_m = a.voxel_m;
   t.tsdf.sdf_trunc_m = a.trunc_m;
   t.model_scale = a.model_scale;
+  t.frame_rate_hz = a.fps;
+  t.recovery_s = a.recovery_s;
+  t.relocalise = !a.no_relocalise;
   t.tsdf.depth_max_m = t.preprocess.depth_max_m = t.odometry.depth_max_m = a.depth_max_m;
   o.max_frames = a.max_frames;
   o.threads = a.threads;
@@ -93,9 +99,15 @@ hifi::HifiOptions make_hifi_options(const ReconstructArgs& a, bool color_registe
 
 void print_summary(const pipeline::ReconstructResult& r, const std::string& outdir) {
   const pipeline::StageMedians& m = r.medians;
-  fmt::print("{}: {} of {} frames tracked, {:.1f} frames/s ({} unreadable, {} rejected)\n",
-             r.success ? "success" : "lost", r.frames_tracked, r.frames_read, r.frames_per_second, r.frames_unreadable,
-             r.frames_rejected);
+  fmt::print("{}: {} of {} frames tracked, {:.1f} frames/s ({} unreadable, {} rejected)\n", pipeline::to_string(r.status),
+             r.frames_tracked, r.frames_read, r.frames_per_second, r.frames_unreadable, r.frames_rejected);
+  for (const tracking::Gap& g : r.gaps)
+    fmt::print("gap: frames {}-{} ({} frames, {:.2f} s) skipped, not fused ({}: {}); tracking resumed\n", g.first_index,
+               g.last_index, g.frames, g.seconds, tracking::to_string(g.reason), g.detail);
+  if (r.unfinished_gap)
+    fmt::print("gap: frames {}-{} at the end skipped, not fused ({}: {}); the scan ended before tracking resumed\n",
+               r.unfinished_gap->first_index, r.unfinished_gap->last_index, tracking::to_string(r.unfinished_gap->reason),
+               r.unfinished_gap->detail);
   fmt::print("median ms per frame: read {:.1f} (decode {:.1f}), preprocess {:.1f}, prepare {:.1f}, odometry {:.1f}, "
              "integrate {:.1f}, raycast {:.1f}; frame {:.1f}\n",
              m.read_ms, m.decode_ms, m.preprocess_ms, m.prepare_ms, m.odometry_ms, m.integrate_ms, m.raycast_ms,
@@ -155,6 +167,18 @@ void add_reconstruct(CLI::App& sub) {
   sub.add_option("--model-scale", a->model_scale, "raycast model resolution / frame resolution (ICP's model)")
       ->capture_default_str();
   sub.add_option("--depth-max", a->depth_max_m, "ignore depth beyond this, metres")->capture_default_str();
+  sub.add_option("--fps", a->fps,
+                 "frame rate of a scan without timestamps, frames per second (0: assume 5, the slowest common "
+                 "recorder, so that motion limits never reject a hand's motion between two frames)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--recovery", a->recovery_s,
+                 "seconds of failed frames (odometry from the last good pose, then relocalisation against the model) "
+                 "before the scan is reported lost")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_flag("--no-relocalise", a->no_relocalise,
+               "recover only by odometry from the last good pose (no global search against the model)");
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
   add_frame_selection(sub, a->frames);
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();

@@ -40,9 +40,10 @@ TEST(HifiCli, BadInputIsOneLineAndNoMesh) {
   EXPECT_EQ(r.code, 2) << r.out;
 }
 
-// A scan that loses tracking (eleven blank frames: the default recovery gives
-// up after ten) and registration that accepts nothing (--loop-min-overlap
-// beyond any overlap): the fragments after the gap cannot be placed. Exit 3,
+// A scan that loses tracking (eleven blank frames, 0.37 s: --recovery 0.2
+// gives up before they end) and registration that accepts nothing
+// (--loop-min-overlap beyond any overlap): the fragments after the gap
+// cannot be placed. Exit 3,
 // one message saying so, mesh.partial.ply and no mesh.ply, a trajectory
 // without the unplaced frames.
 TEST(HifiCli, UnplacedFragmentsExitThreeWithAPartialMesh) {
@@ -62,7 +63,8 @@ TEST(HifiCli, UnplacedFragmentsExitThreeWithAPartialMesh) {
   write_file_atomic(dir / "out" / "mesh.ply", "a stale mesh of an earlier run");
   const objscan::testing::CliRun r =
       run_objscan("reconstruct " + (dir / "scan.zip").string() +
-                  " --pipeline hifi --voxel 0.01 --fragment-frames 15 --scene-voxel 0.03 --loop-min-overlap 1000 -o " +
+                  " --pipeline hifi --voxel 0.01 --fragment-frames 15 --scene-voxel 0.03 --loop-min-overlap 1000 "
+                  "--recovery 0.2 -o " +
                   (dir / "out").string());
   ASSERT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, ::testing::HasSubstr("could not be placed"));

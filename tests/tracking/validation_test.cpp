@@ -14,6 +14,7 @@ odometry::OdometryResult good_result() {
   odometry::OdometryResult r;
   r.ref_from_cur = se3_exp((Vector6d() << 0.01, 0.0, 0.0, 0.01, 0.0, 0.0).finished());
   r.icp = {5000, 4500, 0.8, 0.003, 0.003};
+  r.icp.agreeing = 4800;
   r.rgbd = {6000, 5000, 0.7, 0.02, 0.02};
   r.min_eigenvalue = 0.5;
   return r;
@@ -44,15 +45,18 @@ TEST(Validation, EachFailureHasItsReason) {
   EXPECT_TRUE(validate(r, Method::kHybrid, 1, lax).ok());
 }
 
-TEST(Validation, JumpsNoHandHeldCameraMakesAreRejectedScaledByTheGap) {
+TEST(Validation, JumpsNoHandHeldCameraMakesAreRejectedScaledByTheTime) {
   const ValidationOptions o;
+  const double frame_s = 1.0 / 30.0;
   auto r = good_result();
-  r.ref_from_cur.translation() = Eigen::Vector3d(0.0, 0.0, 1.5 * o.max_translation_m);
-  EXPECT_EQ(validate(r, Method::kHybrid, 1, o).reason, LossReason::kImpossibleMotion);
-  EXPECT_TRUE(validate(r, Method::kHybrid, 2, o).ok());  // over two frames it is possible
+  r.ref_from_cur.translation() = Eigen::Vector3d(0.0, 0.0, 1.5 * o.max_speed_m_per_s * frame_s);
+  EXPECT_EQ(validate(r, Method::kHybrid, frame_s, o).reason, LossReason::kImpossibleMotion);
+  EXPECT_TRUE(validate(r, Method::kHybrid, 2 * frame_s, o).ok());  // over two frames it is possible
+  EXPECT_TRUE(validate(r, Method::kHybrid, 0.2, o).ok());          // and at 5 Hz
   r = good_result();
-  r.ref_from_cur.linear() = so3_exp(Eigen::Vector3d(0.0, 1.2 * o.max_rotation_deg * std::numbers::pi / 180.0, 0.0));
-  EXPECT_EQ(validate(r, Method::kHybrid, 1, o).reason, LossReason::kImpossibleMotion);
+  r.ref_from_cur.linear() =
+      so3_exp(Eigen::Vector3d(0.0, 1.2 * o.max_rotation_deg_per_s * frame_s * std::numbers::pi / 180.0, 0.0));
+  EXPECT_EQ(validate(r, Method::kHybrid, frame_s, o).reason, LossReason::kImpossibleMotion);
 }
 
 }  // namespace

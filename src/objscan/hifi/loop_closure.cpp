@@ -16,6 +16,7 @@ Keyframe make_keyframe(const RgbdFrame& frame, std::size_t node, const PinholeCa
   Keyframe k;
   k.node = node;
   k.index = frame.index;
+  k.timestamp_s = frame.timestamp_s;
   tracking::PreprocessedFrame pre;
   tracking::preprocess(frame, camera, options.preprocess, pre);
   odometry::prepare_frame(pre.depth_filtered_m, pre.intensity, camera, options.odometry, k.prepared);
@@ -30,8 +31,8 @@ std::optional<posegraph::PoseGraphEdge> align_pair(const Keyframe& a, const Keyf
   const Pose guess = poses[a.node].inverse() * poses[b.node];  // a_from_b, the tracker's
   const odometry::OdometryResult r =
       odometry::estimate_motion(b.prepared, a.prepared, nullptr, guess, o.tracker.odometry);
-  const int frames = static_cast<int>(std::max<std::int64_t>(1, b.index - a.index));
-  if (!tracking::validate(r, o.tracker.odometry.method, frames, o.tracker.validation).ok()) return std::nullopt;
+  const double seconds = tracking::seconds_between(o.tracker, a.index, a.timestamp_s, b.index, b.timestamp_s);
+  if (!tracking::validate(r, o.tracker.odometry.method, seconds, o.tracker.validation).ok()) return std::nullopt;
   const Pose correction = guess.inverse() * r.ref_from_cur;
   if (correction.translation().norm() > o.fragment.max_loop_correction_m ||
       rotation_angle(correction) * 180.0 / std::numbers::pi > o.fragment.max_loop_correction_deg)

@@ -20,6 +20,7 @@ namespace objscan::hifi {
 struct Keyframe {
   std::size_t node = 0;            // its node in the fragment graph
   std::int64_t index = 0;          // RgbdFrame::index (frames between keyframes = index difference)
+  double timestamp_s = 0.0;        // RgbdFrame::timestamp_s
   odometry::PreparedFrame prepared;
 };
 

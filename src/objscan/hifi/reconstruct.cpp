@@ -13,9 +13,11 @@ namespace objscan::hifi {
 
 namespace fs = std::filesystem;
 
-HifiResult reconstruct(io::FrameSource& source, const HifiOptions& options, const fs::path& outdir,
+HifiResult reconstruct(io::FrameSource& source, const HifiOptions& hifi_options, const fs::path& outdir,
                        const StageCallback& on_progress) {
-  options.check();
+  hifi_options.check();
+  HifiOptions options = hifi_options;
+  pipeline::set_frame_times(options.tracker, source);
   const ThreadLimit limit(options.threads);
   pipeline::create_output_folder(outdir);
   const auto t0 = std::chrono::steady_clock::now();

@@ -8,10 +8,16 @@
 
 namespace objscan::odometry {
 
-NormalEquations accumulate_icp(const PyramidLevel& current, const IcpModel& model,
-                               const Pose& ref_from_cur, const IcpGates& gates) {
+namespace {
+
+// kPosed: the model camera is not the reference camera (IcpModel::model_from_ref).
+template <bool kPosed>
+NormalEquations accumulate(const PyramidLevel& current, const IcpModel& model, const Pose& ref_from_cur,
+                           const IcpGates& gates) {
   const Eigen::Matrix3f R = ref_from_cur.linear().cast<float>();
   const Eigen::Vector3f t = ref_from_cur.translation().cast<float>();
+  const Eigen::Matrix3f Rm = model.model_from_ref.linear().cast<float>();
+  const Eigen::Vector3f tm = model.model_from_ref.translation().cast<float>();
   const PinholeCamera& mc = model.camera;
   const float fx = float(mc.fx), fy = float(mc.fy), cx = float(mc.cx), cy = float(mc.cy);
   const int mw = mc.width, mh = mc.height;
@@ -26,7 +32,10 @@ NormalEquations accumulate_icp(const PyramidLevel& current, const IcpModel& mode
         const int step = gates.checkerboard ? 2 : 1;
         for (int x = gates.checkerboard ? int(y & 1) : 0; x < w; x += step) {
           if (pn[x].z() == 0.0f && pn[x].x() == 0.0f && pn[x].y() == 0.0f) continue;
-          const Eigen::Vector3f p = R * pv[x] + t;
+          ++acc.usable;
+          const Eigen::Vector3f p_ref = R * pv[x] + t;
+          // The point in the model camera (the reference camera unless posed).
+          const Eigen::Vector3f p = kPosed ? Eigen::Vector3f(Rm * p_ref + tm) : p_ref;
           if (!(p.z() > 1e-6f)) continue;
           const float inv_z = 1.0f / p.z();
           // The nearest model pixel: floor(u + 0.5), a truncation once u + 0.5 >= 0.
@@ -37,16 +46,31 @@ NormalEquations accumulate_icp(const PyramidLevel& current, const IcpModel& mode
           const Eigen::Vector3f& nq = (*model.normal)(u, v);
           if (q.z() <= 0.0f || nq.squaredNorm() < 0.5f) continue;
           ++acc.associated;
-          if ((p - q).squaredNorm() > max_d2) continue;
-          if ((R * pn[x]).dot(nq) < gates.min_normal_cos) continue;
           const float r = icp_residual(p, q, nq);
-          row.add(icp_jacobian(p, nq), r, 1.0f);
+          acc.agreeing += icp_agrees(r, p.z());
+          if ((p - q).squaredNorm() > max_d2) continue;
+          if constexpr (kPosed) {
+            if ((Rm * (R * pn[x])).dot(nq) < gates.min_normal_cos) continue;
+            // n . (Rm exp(xi) p_ref + tm - q): the Jacobian of (Rm^T n) . p_ref.
+            row.add(icp_jacobian(p_ref, Eigen::Vector3f(Rm.transpose() * nq)), r, 1.0f);
+          } else {
+            if ((R * pn[x]).dot(nq) < gates.min_normal_cos) continue;
+            row.add(icp_jacobian(p, nq), r, 1.0f);
+          }
           ++acc.inliers;
         }
         row.flush(acc);
         acc.sum_r2 += row.sum_wr2;
       },
       4);
+}
+
+}  // namespace
+
+NormalEquations accumulate_icp(const PyramidLevel& current, const IcpModel& model,
+                               const Pose& ref_from_cur, const IcpGates& gates) {
+  if (model.model_from_ref.matrix() == Eigen::Matrix4d::Identity()) return accumulate<false>(current, model, ref_from_cur, gates);
+  return accumulate<true>(current, model, ref_from_cur, gates);
 }
 
 }  // namespace objscan::odometry

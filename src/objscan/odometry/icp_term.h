@@ -15,9 +15,14 @@
 namespace objscan::odometry {
 
 struct IcpModel {
-  const Image<Eigen::Vector3f>* vertex = nullptr;  // reference camera frame, zero = none
+  const Image<Eigen::Vector3f>* vertex = nullptr;  // model camera frame, zero = none
   const Image<Eigen::Vector3f>* normal = nullptr;
   PinholeCamera camera;                            // their size and intrinsics
+  // Where the model camera is: model_from_ref maps reference-camera points
+  // into it (identity: the model was raycast at the reference pose). The
+  // unknown stays ref_from_cur; association and residuals are in the model
+  // camera, the Jacobian in the reference frame.
+  Pose model_from_ref = Pose::Identity();
 };
 
 struct IcpGates {

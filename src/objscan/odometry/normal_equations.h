@@ -18,6 +18,8 @@ struct NormalEquations {
   int count = 0;               // residuals accumulated
   int inliers = 0;             // of those, inliers (term-specific)
   int associated = 0;          // candidate pairs before the gates (ICP)
+  int usable = 0;              // pixels the term could use (ICP: depth and a normal; RGBD: depth and gradient)
+  int agreeing = 0;            // ICP: associated pairs within the sensor's noise (icp_agrees)
 
   void add(const Vector6f& J, float r, float w) {
     const double wd = w;
@@ -39,6 +41,8 @@ struct NormalEquations {
     count += o.count;
     inliers += o.inliers;
     associated += o.associated;
+    usable += o.usable;
+    agreeing += o.agreeing;
   }
 
   Matrix6d hessian() const {

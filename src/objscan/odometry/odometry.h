@@ -137,14 +137,22 @@ struct ModelMaps {
   const Image<Eigen::Vector3f>* vertex_in_camera = nullptr;  // zero vector = no surface
   const Image<Eigen::Vector3f>* normal_in_camera = nullptr;
   PinholeCamera camera;
+  // The raycast's camera from the reference camera, where the model was
+  // raycast elsewhere (e.g. at the predicted pose after a gap); identity:
+  // at the reference pose.
+  Pose model_from_ref = Pose::Identity();
 };
 
+// How much of the frame a term explained, at the finest level it used.
 struct TermStats {
-  int correspondences = 0;    // valid pairs at the finest level used
+  int correspondences = 0;    // valid pairs (ICP: points that found a model surface; RGBD: pixels warped inside)
   int inliers = 0;            // pairs within the gates (ICP) / within rgbd_inlier_sigmas (RGBD)
-  double inlier_ratio = 0.0;  // inliers / valid pixels (ICP: current frame's; RGBD: reference's)
+  double inlier_ratio = 0.0;  // inliers / usable pixels (ICP: current frame's; RGBD: reference's)
   double rmse = 0.0;          // of the inliers; ICP: metres; RGBD: intensity units
   double sigma = 0.0;         // the residual scale used to normalise the term
+  int valid = 0;              // pixels with valid depth
+  int usable = 0;             // of those, what the term can use (ICP: with a normal; RGBD: with a gradient)
+  int agreeing = 0;           // ICP: correspondences within the sensor's noise of the model (icp_agrees)
 };
 
 struct OdometryResult {

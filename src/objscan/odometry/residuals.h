@@ -6,6 +6,7 @@
 // xi = [omega; v] (core/se3.h). Jacobians are d r / d xi at xi = 0.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -28,6 +29,22 @@ using Vec6 = Eigen::Matrix<S, 6, 1>;
 template <typename S>
 inline S icp_residual(const Vec3<S>& p_in_ref, const Vec3<S>& q, const Vec3<S>& n) {
   return n.dot(p_in_ref - q);
+}
+// Axial depth noise of a structured-light sensor (Kinect v1, PrimeSense),
+// Nguyen, Izadi, Lovell 3DIMPVT 2012, eq. (5) at normal incidence:
+// sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 metres.
+template <typename S>
+inline S axial_noise_sigma(S z_m) {
+  const S d = z_m - S(0.4);
+  return S(0.0012) + S(0.0019) * d * d;
+}
+// Whether a point-to-plane residual r at depth z is within what the sensor's
+// noise explains: |r| <= max(1 cm, 3 sigma_z). The share of such pairs among
+// the associated ones is validation's agreement (tracking/validation.h).
+template <typename S>
+inline bool icp_agrees(S r, S z_m) {
+  const S tol = std::max(S(0.01), S(3) * axial_noise_sigma(z_m));
+  return std::abs(r) <= tol;
 }
 // d/dxi of n . (exp(xi) T p - q): exp(xi) y ~ y + omega x y + v, so
 // d r / d omega = (T p) x n, d r / d v = n.

@@ -15,8 +15,7 @@ namespace {
 // Kerl eq. (12) summand.
 inline double scale_summand(double r2, double sigma2, double nu) { return r2 * (nu + 1.0) / (nu + r2 / sigma2); }
 
-// The warp of one level pair at one pose: calls fn(r, J) for every reference
-// pixel of row y that warps validly (with_jacobian: J is filled).
+// The warp of one level pair at one pose.
 struct Warp {
   Eigen::Matrix3f R_cr;
   Eigen::Vector3f t_cr;
@@ -39,20 +38,25 @@ struct Warp {
     cam = {float(c.fx), float(c.fy), float(c.cx), float(c.cy)};
   }
 
+  // Calls fn(x, r, J) for every reference pixel of row y that warps validly
+  // (with_jacobian: J is filled); returns the pixels with depth and gradient.
   template <bool with_jacobian, typename Fn>
-  void row(int y, Fn&& fn) const {
+  int row(int y, Fn&& fn) const {
+    int usable = 0;
     const Eigen::Vector3f* pv = reference->vertex.row(y);
     const IntensityTexel* tx = reference->texels.row(y);
     const int step = checkerboard ? 2 : 1;
     for (int x = checkerboard ? (y & 1) : 0; x < reference->vertex.width(); x += step) {
       if (pv[x].z() <= 0.0f) continue;
       if (tx[x].grad_u * tx[x].grad_u + tx[x].grad_v * tx[x].grad_v < min_g2) continue;
+      ++usable;
       PhotometricSample<float> ps;
       if (!photometric_sample<float>(pv[x], tx[x].intensity, R_cr, t_cr, cam, sampler, ps)) continue;
       if (std::abs(ps.depth_cur - ps.p_cur.z()) > max_depth_diff) continue;
       if constexpr (with_jacobian) fn(x, ps.residual, photometric_jacobian<float>(pv[x], R_cr, cam, ps));
       else fn(x, ps.residual, Vector6f());
     }
+    return usable;
   }
 };
 
@@ -135,7 +139,7 @@ RgbdTerm accumulate_rgbd(const PyramidLevel& current, const PyramidLevel& refere
       0, reference.vertex.height(),
       [&](std::ptrdiff_t y, Acc& a) {
         RowAccumulator row;
-        warp.row<true>(static_cast<int>(y), [&](int, float r, const Vector6f& J) {
+        a.ne.usable += warp.row<true>(static_cast<int>(y), [&](int, float r, const Vector6f& J) {
           row.add(J, r, t_weight(r, inv_s2, s.nu));
           a.scale_sum += scale_summand(double(r) * r, sigma2, s.nu);
           if (std::abs(r) <= inlier_r) {

@@ -64,9 +64,15 @@ TermStats term_stats(const NormalEquations& ne, double sigma, int valid) {
   TermStats s;
   s.correspondences = ne.associated;
   s.inliers = ne.inliers;
-  s.inlier_ratio = valid > 0 ? double(ne.inliers) / valid : 0.0;
+  // Of the pixels the term could use (a term cannot explain a pixel without
+  // a normal, or without a gradient), else of the valid ones.
+  const int base = ne.usable > 0 ? ne.usable : valid;
+  s.inlier_ratio = base > 0 ? double(ne.inliers) / base : 0.0;
   s.rmse = ne.inliers > 0 ? std::sqrt(ne.sum_r2 / ne.inliers) : 0.0;
   s.sigma = sigma;
+  s.valid = valid;
+  s.usable = ne.usable;
+  s.agreeing = ne.agreeing;
   return s;
 }
 
@@ -122,7 +128,7 @@ OdometryResult estimate_motion(const PreparedFrame& current, const PreparedFrame
     const int li = std::max(l, o.icp_finest_level), lr = std::max(l, o.rgbd_finest_level);
     const PyramidLevel& ci = current.level(li);
     IcpModel im;
-    if (model) im = {model->vertex_in_camera, model->normal_in_camera, model->camera};
+    if (model) im = {model->vertex_in_camera, model->normal_in_camera, model->camera, model->model_from_ref};
     else im = {&reference.level(li).vertex, &reference.level(li).normal, reference.camera(li)};
     // The finest level a term uses may be thinned to a checkerboard (speed).
     IcpGates g_l = gates;

@@ -1,6 +1,8 @@
 #include "objscan/pipeline/reconstruct.h"
 
 #include <chrono>
+
+#include <fmt/format.h>
 #include <vector>
 
 #include "objscan/core/atomic_file.h"
@@ -10,6 +12,7 @@
 #include "objscan/io/trajectory_io.h"
 #include "objscan/pipeline/prefetch.h"
 #include "objscan/pipeline/report.h"
+#include "objscan/tracking/frame_log.h"
 
 namespace objscan::pipeline {
 
@@ -40,7 +43,8 @@ struct StageSamples {
 
 // Runs the tracker over the frames until the end or loss.
 void track_all(io::FrameSource& source, const ReconstructOptions& options, tracking::Tracker& tracker,
-               const FrameCallback& on_frame, ReconstructResult& r, StageSamples& s, std::vector<Rejection>& rej) {
+               const FrameCallback& on_frame, ReconstructResult& r, StageSamples& s, std::vector<Rejection>& rej,
+               std::string& frame_log) {
   FramePrefetcher frames(source, options.max_frames, options.prefetch);
   RgbdFrame frame;
   const bool stamped = source.has_timestamps();
@@ -62,6 +66,7 @@ void track_all(io::FrameSource& source, const ReconstructOptions& options, track
     if (options.anchor_to_ground_truth && tracker.trajectory().empty() && frame.world_from_camera_gt)
       tracker.set_initial_pose(*frame.world_from_camera_gt);
     const tracking::FrameReport& fr = tracker.track(frame);
+    tracking::append_frame_log_row(fr, frame_log);
     if (fr.accepted) {
       s.add_tracked(fr.times);
     } else {
@@ -82,6 +87,21 @@ void remove_stale(const fs::path& p) {
 
 }  // namespace
 
+const char* to_string(Status status) {
+  switch (status) {
+    case Status::kSuccess: return "success";
+    case Status::kPartial: return "partial";
+    case Status::kLost: return "lost";
+  }
+  return "?";
+}
+
+std::string set_frame_times(tracking::TrackerOptions& t, const io::FrameSource& source, double assumed_hz) {
+  if (source.has_timestamps() && t.frame_rate_hz == 0.0) return "timestamps";
+  if (t.frame_rate_hz == 0.0) t.frame_rate_hz = assumed_hz;
+  return fmt::format("{} {:g} Hz", source.has_timestamps() ? "stated" : "assumed", t.frame_rate_hz);
+}
+
 void ReconstructOptions::check() const {
   tracker.check();
   require(threads >= 0, "reconstruct threads must be >= 0, got {}", threads);
@@ -100,22 +120,31 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   options.check();
   const ThreadLimit limit(options.threads);
   create_output_folder(outdir);
-  tracking::Tracker tracker(source.camera(), options.tracker);
+  ReconstructOptions o = options;
   ReconstructResult r;
+  r.frame_times = set_frame_times(o.tracker, source);
+  tracking::Tracker tracker(source.camera(), o.tracker);
   StageSamples samples;
   std::vector<Rejection> rejections;
+  std::string frame_log = tracking::frame_log_header();
   const auto t_loop = Clock::now();
-  track_all(source, options, tracker, on_frame, r, samples, rejections);
+  track_all(source, o, tracker, on_frame, r, samples, rejections, frame_log);
   r.loop_s = ms_since(t_loop) / 1e3;
   require(r.frames_read > r.frames_unreadable, "{}: no readable frame ({} unreadable)", source.path().string(),
           r.frames_unreadable);
   r.loss = tracker.loss();
+  r.gaps = tracker.gaps();
+  r.status = r.loss ? Status::kLost : Status::kSuccess;
   if (!r.loss && tracker.state() == tracking::TrackState::kRecovering) {
     // The scan ended while recovering: the frames since the failure are not in the model.
-    r.loss = tracker.pending_failure();
-    r.loss->detail = "the scan ended before tracking recovered: " + r.loss->detail;
+    r.unfinished_gap = tracker.open_gap();
+    if (tracker.trajectory().empty()) {
+      r.loss = tracker.pending_failure();
+      r.loss->detail = "no frame could be tracked: " + r.loss->detail;
+    }
+    r.status = r.loss ? Status::kLost : Status::kPartial;
   }
-  r.success = !r.loss;
+  r.success = r.status != Status::kLost;
   r.trajectory = tracker.trajectory();
   r.frames_tracked = r.trajectory.size();
   r.frames_per_second = r.loop_s > 0.0 ? static_cast<double>(r.frames_read) / r.loop_s : 0.0;
@@ -123,6 +152,7 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   r.blocks = tracker.volume().num_blocks();
   io::write_tum_trajectory(outdir / "trajectory.txt", r.trajectory);
   io::write_log_trajectory(outdir / "trajectory.log", r.trajectory);
+  write_file_atomic(outdir / "frames.csv", frame_log);
   const fs::path mesh_path = outdir / mesh_file_name(r.success);
   remove_stale(outdir / mesh_file_name(!r.success));
   if (options.write_mesh && r.frames_tracked > 0) {
@@ -136,7 +166,7 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   } else {
     remove_stale(mesh_path);
   }
-  r.report = make_report(source, options, r, rejections);
+  r.report = make_report(source, o, r, rejections);
   write_file_atomic(outdir / "report.json", r.report.dump(2) + "\n");
   return r;
 }

@@ -8,8 +8,14 @@
 //   mesh.partial.ply  instead, when the scan was lost: what was fused before;
 //   trajectory.txt    the accepted poses, TUM format (world = first camera);
 //   trajectory.log    the same, Redwood / Open3D .log (by frame index);
-//   report.json       status success | lost, frames, lost_at and reason,
-//                     per-stage median ms, frames/s, options, version, input.
+//   frames.csv        the tracker's signals per frame (tracking/frame_log.h);
+//   report.json       status success | partial | lost, frames, lost_at and
+//                     reason, the gaps tracking resumed after, per-stage
+//                     median ms, frames/s, options, version, input.
+// Status: success when every frame was tracked or tracking resumed after
+// each gap; partial when the scan ended while tracking was being recovered
+// (its last frames are not fused; the mesh is mesh.ply); lost when recovery
+// failed for TrackerOptions::recovery_s (mesh.partial.ply, exit 3).
 // report.json is written last; a stale mesh.ply (mesh.partial.ply) of an
 // earlier run is removed when this one is lost (succeeds).
 #pragma once
@@ -27,6 +33,13 @@
 #include "objscan/tracking/tracker.h"
 
 namespace objscan::pipeline {
+
+// Sets tracker.frame_rate_hz for a source without timestamps (to
+// `assumed_hz` unless it is set already: tracking::kAssumedFrameRateHz;
+// --fps states the true rate); returns how frame times are known, for the
+// report ("timestamps", "assumed 5 Hz" or "stated 30 Hz").
+std::string set_frame_times(tracking::TrackerOptions& tracker, const io::FrameSource& source,
+                            double assumed_hz = tracking::kAssumedFrameRateHz);
 
 struct ReconstructOptions {
   tracking::TrackerOptions tracker;  // odometry, preprocessing, TSDF, validation, recovery
@@ -56,13 +69,24 @@ struct StageMedians {
   double frame_ms = 0.0;       // the whole per-frame loop
 };
 
+enum class Status {
+  kSuccess,  // every frame tracked, or tracking resumed after each gap
+  kPartial,  // the scan ended while tracking was being recovered: its last frames are not fused
+  kLost,     // recovery failed: the rest of the scan is not fused
+};
+const char* to_string(Status status);
+
 struct ReconstructResult {
-  bool success = false;              // tracking held to the end
+  Status status = Status::kLost;
+  bool success = false;              // status is not lost: the mesh is whole (mesh.ply)
   std::size_t frames_read = 0;       // frames decoded (tracked, rejected or unreadable)
   std::size_t frames_tracked = 0;    // accepted and fused
   std::size_t frames_unreadable = 0; // FrameSource kBadFrame
   std::size_t frames_rejected = 0;   // failed validation (recovered or not)
   std::optional<tracking::LossInfo> loss;  // where and why, if lost
+  std::vector<tracking::Gap> gaps;   // frames rejected before tracking resumed, in order
+  std::optional<tracking::Gap> unfinished_gap;  // partial: the frames rejected at the end
+  std::string frame_times;           // how frame times were known (set_frame_times)
   Trajectory trajectory;             // the accepted poses
   StageMedians medians;
   double frames_per_second = 0.0;    // frames_read / wall time of the frame loop (I/O included)

@@ -44,11 +44,16 @@ nlohmann::json options_json(const ReconstructOptions& options) {
        {{"voxel_size_m", t.tsdf.voxel_size_m}, {"sdf_trunc_m", t.tsdf.sdf_trunc_m}, {"depth_min_m", t.tsdf.depth_min_m},
         {"depth_max_m", t.tsdf.depth_max_m}, {"point_to_plane", t.tsdf.point_to_plane}}},
       {"validation",
-       {{"min_inlier_ratio", v.min_inlier_ratio}, {"min_inliers", v.min_inliers}, {"max_icp_rmse_m", v.max_icp_rmse_m},
-        {"max_rgbd_rmse", v.max_rgbd_rmse}, {"reject_degenerate", v.reject_degenerate},
-        {"max_translation_m", v.max_translation_m}, {"max_rotation_deg", v.max_rotation_deg}}},
+       {{"min_inlier_ratio", v.min_inlier_ratio}, {"min_inliers", v.min_inliers}, {"min_agreement", v.min_agreement},
+        {"max_icp_rmse_m", v.max_icp_rmse_m}, {"max_rgbd_rmse", v.max_rgbd_rmse},
+        {"reject_degenerate", v.reject_degenerate}, {"max_speed_m_per_s", v.max_speed_m_per_s},
+        {"max_rotation_deg_per_s", v.max_rotation_deg_per_s}, {"max_rmse_growth", v.max_rmse_growth},
+        {"max_rgbd_rmse_growth", v.max_rgbd_rmse_growth},
+        {"max_agreement_drop", v.max_agreement_drop}, {"min_history", v.min_history}}},
       {"model_scale", t.model_scale},
       {"recovery_frames", t.recovery_frames},
+      {"recovery_s", t.recovery_s},
+      {"frame_rate_hz", t.frame_rate_hz},
       {"min_valid_depth", t.min_valid_depth},
       {"constant_velocity", t.constant_velocity},
       {"max_frames", options.max_frames},
@@ -56,6 +61,18 @@ nlohmann::json options_json(const ReconstructOptions& options) {
       {"prefetch", options.prefetch},
       {"anchor_to_ground_truth", options.anchor_to_ground_truth},
   };
+}
+
+nlohmann::json gap_json(const tracking::Gap& g, bool resumed) {
+  return {{"first", g.first_index}, {"last", g.last_index}, {"frames", g.frames}, {"seconds", g.seconds},
+          {"reason", tracking::to_string(g.reason)}, {"detail", g.detail}, {"resumed", resumed}};
+}
+
+nlohmann::json gaps_json(const ReconstructResult& r) {
+  nlohmann::json gaps = nlohmann::json::array();
+  for (const tracking::Gap& g : r.gaps) gaps.push_back(gap_json(g, true));
+  if (r.unfinished_gap) gaps.push_back(gap_json(*r.unfinished_gap, false));
+  return gaps;
 }
 
 nlohmann::json make_report(const io::FrameSource& source, const ReconstructOptions& options,
@@ -68,7 +85,7 @@ nlohmann::json make_report(const io::FrameSource& source, const ReconstructOptio
     rejected.push_back({{"frame", x.frame}, {"reason", tracking::to_string(x.reason)}, {"detail", x.detail}});
   const StageMedians& m = r.medians;
   return {
-      {"status", r.success ? "success" : "lost"},
+      {"status", to_string(r.status)},
       {"lost_at", r.loss ? nlohmann::json(r.loss->frame_index) : nlohmann::json(nullptr)},
       {"reason", r.loss ? nlohmann::json(tracking::to_string(r.loss->reason)) : nlohmann::json(nullptr)},
       {"loss", loss},
@@ -76,6 +93,8 @@ nlohmann::json make_report(const io::FrameSource& source, const ReconstructOptio
        {{"read", r.frames_read}, {"tracked", r.frames_tracked}, {"rejected", r.frames_rejected},
         {"unreadable", r.frames_unreadable}}},
       {"rejected_frames", rejected},
+      {"gaps", gaps_json(r)},
+      {"frame_times", r.frame_times},
       {"median_ms",
        {{"read_wait", m.read_ms}, {"decode", m.decode_ms}, {"preprocess", m.preprocess_ms}, {"prepare", m.prepare_ms},
         {"odometry", m.odometry_ms}, {"integrate", m.integrate_ms}, {"raycast", m.raycast_ms}, {"frame", m.frame_ms}}},

@@ -27,8 +27,11 @@ struct Rejection {
   std::string detail;
 };
 
-// The whole report: status, frames, loss, stage medians, throughput, mesh,
-// options, version and input.
+// A gap as the reports write it (resumed: tracking resumed after it).
+nlohmann::json gap_json(const tracking::Gap& gap, bool resumed);
+
+// The whole report: status, frames, loss, gaps, stage medians, throughput,
+// mesh, options, version and input.
 nlohmann::json make_report(const io::FrameSource& source, const ReconstructOptions& options,
                            const ReconstructResult& result, const std::vector<Rejection>& rejections);
 

@@ -1,6 +1,6 @@
 # tracking: preprocessing, validation and the frame-to-model tracker.
 objscan_library(tracking
-  SOURCES color_registration.cpp preprocess.cpp tracker.cpp validation.cpp
+  SOURCES color_registration.cpp frame_log.cpp preprocess.cpp tracker.cpp validation.cpp
   PUBLIC_DEPS objscan::core objscan::odometry objscan::tsdf
   PRIVATE_DEPS fmt::fmt)
 # The bilateral filter's interior loop vectorises (SSE2 of the default x86-64

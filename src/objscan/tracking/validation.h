@@ -1,11 +1,35 @@
 // Does an odometry estimate hold? The tracker accepts a frame's pose only if
-// the odometry converged on enough of the frame, with a small residual, on a
-// well-conditioned system, to a motion a hand-held camera can make. Anything
-// else is reported with its reason instead of being fused as if it were true
-// (the failure mode of frame-to-model trackers that the paper's pipeline hit
-// on 969 of 1,781 scans).
+// the odometry converged on enough of the frame, agrees with the model where
+// the frame sees it, with small residuals, on a well-conditioned system, to a
+// motion a hand-held camera can make in the time between the frames.
+// Anything else is reported with its reason instead of being fused as if it
+// were true (the failure mode of frame-to-model trackers that the paper's
+// pipeline hit on 969 of 1,781 scans).
+//
+// Object scans (the object fills 10-30% of the image, the rest is beyond the
+// depth range, thin parts have few normals, each frame shows surface the
+// model has not seen yet at low frame rates) differ from room scans in how
+// much of the frame a correct estimate explains, not in how well it agrees
+// where it can be compared. So the tests are relative:
+//   - the explained share counts inliers among the pixels a term can use
+//     (ICP: valid depth with a normal; photometric: with a gradient), the
+//     better term counting for hybrid;
+//   - the agreement counts, among the frame's points that found a model
+//     surface, those within the sensor's noise of it (odometry::icp_agrees:
+//     max(1 cm, 3 sigma_z), Nguyen 2012): surface the model has not seen
+//     yet neither helps nor hurts;
+//   - against the scan's own recent history (ValidationHistory): a wrong
+//     estimate shows as a jump of the residuals or a drop of the agreement
+//     next to the frames before it, whatever the sensor's noise.
+// The thresholds were calibrated on labelled estimates: synthetic scans
+// (orbits, object scans at strides 1-12, walls, floors, garbage frames)
+// tracked and re-estimated from guesses 3-25 degrees and 5-35 cm off the
+// truth, and every frame of 7-Scenes, ICL-NUIM and a RealSense scan
+// (bench/calibrate_validation.py prints the confusion table).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <string>
 
 #include "objscan/core/se3.h"
@@ -18,20 +42,37 @@ enum class LossReason {
   kNoDepth,           // the frame has too little valid depth to track
   kOdometryFailed,    // too few correspondences or a numerical failure in the solver
   kTooFewInliers,     // the geometric (or photometric) term explains too little of the frame
+  kPoorFit,           // where the frame sees the model, too little of it agrees with it
   kResidualTooHigh,   // the final residual is above what the sensor's noise explains
   kDegenerate,        // the normal equations are (near) singular: some motion is unobserved
-  kImpossibleMotion,  // a jump no hand-held camera can make between two frames
+  kImpossibleMotion,  // a jump no hand-held camera can make in the time between two frames
 };
 const char* to_string(LossReason reason);
 
 struct ValidationOptions {
-  double min_inlier_ratio = 0.3;   // inliers / valid pixels of the frame, of the ICP term (photometric for rgbd)
-  int min_inliers = 300;           // and at least this many inliers (at the finest level used)
-  double max_icp_rmse_m = 0.03;    // largest accepted point-to-plane RMSE, metres (real Kinect data: up to ~1.5 cm)
-  double max_rgbd_rmse = 0.12;     // largest accepted photometric RMSE (rgbd only), intensity in [0, 1]
-  bool reject_degenerate = true;   // treat OdometryResult::degenerate as a loss
-  double max_translation_m = 0.08; // per frame of motion (2.4 m/s at 30 Hz)
-  double max_rotation_deg = 12.0;  // per frame of motion (360 deg/s at 30 Hz)
+  // Inliers / usable pixels (ICP: valid depth with a normal; photometric:
+  // with a gradient), of the ICP term for icp, the photometric for rgbd, the
+  // better of the two for hybrid.
+  double min_inlier_ratio = 0.15;
+  int min_inliers = 300;            // and at least this many inliers (at the finest level used)
+  // ICP agreement: of the points that found a model surface, the share
+  // within the sensor's noise of it (icp and hybrid).
+  double min_agreement = 0.75;
+  double max_icp_rmse_m = 0.03;     // largest accepted point-to-plane RMSE, metres (real Kinect data: up to ~1.6 cm)
+  // Largest accepted photometric RMSE, intensity in [0, 1] (rgbd, and hybrid
+  // where the photometric term has min_inliers pixels; real scans: <= 0.022).
+  double max_rgbd_rmse = 0.06;
+  bool reject_degenerate = true;    // treat OdometryResult::degenerate as a loss
+  double max_speed_m_per_s = 2.4;   // camera speed (8 cm per frame at 30 Hz)
+  double max_rotation_deg_per_s = 360.0;  // camera rotation speed (12 degrees per frame at 30 Hz)
+  // Against ValidationHistory (once it holds min_history frames): the ICP
+  // RMSE at most max_rmse_growth, the photometric RMSE at most
+  // max_rgbd_rmse_growth times its recent median, and the agreement at least
+  // its recent median minus max_agreement_drop.
+  double max_rmse_growth = 2.0;
+  double max_rgbd_rmse_growth = 3.0;
+  double max_agreement_drop = 0.2;
+  int min_history = 5;
 
   // Throws InvalidArgument naming the field for unusable values.
   void check() const;
@@ -43,9 +84,31 @@ struct Verdict {
   bool ok() const { return reason == LossReason::kNone; }
 };
 
-// Judges `result` (ref_from_cur spanning `frames` frame intervals: 1 when
-// tracking, more when recovering from an older reference) for `method`.
-Verdict validate(const odometry::OdometryResult& result, odometry::Method method, int frames,
-                 const ValidationOptions& options);
+// ICP agreement: agreeing / associated points (0 when none associated).
+double icp_agreement(const odometry::OdometryResult& result);
+
+// The residuals and agreement of the last accepted frames of a scan, so that an
+// estimate is judged against what this sensor gives on this scene.
+class ValidationHistory {
+ public:
+  static constexpr std::size_t kWindow = 10;  // frames remembered
+
+  void add(const odometry::OdometryResult& accepted);
+  std::size_t size() const { return count_ < kWindow ? count_ : kWindow; }
+  // Medians over the remembered frames (0 when empty).
+  double median_icp_rmse() const;
+  double median_rgbd_rmse() const;
+  double median_agreement() const;
+
+ private:
+  std::array<double, kWindow> icp_rmse_{}, rgbd_rmse_{}, agreement_{};
+  std::size_t count_ = 0;
+};
+
+// Judges `result` (ref_from_cur spanning `elapsed_s` seconds: one frame
+// interval when tracking, more when recovering from an older reference) for
+// `method`, against `history` where it is given and full enough.
+Verdict validate(const odometry::OdometryResult& result, odometry::Method method, double elapsed_s,
+                 const ValidationOptions& options, const ValidationHistory* history = nullptr);
 
 }  // namespace objscan::tracking

@@ -118,31 +118,10 @@ std::optional<PoseLookup> pose_lookup(const IntegrateArgs& a, const io::FrameSou
   return PoseLookup(io::read_trajectory(a.poses), tum && src.has_timestamps(), a.max_dt_s);
 }
 
-// Resamples the frame's colour onto the depth camera (raw Kinect v1 and the
-// like), as the tracker's preprocessing does.
-class ColorRegistrar {
- public:
-  ColorRegistrar(const tracking::ColorRegistration& r, const tsdf::TsdfOptions& o) {
-    options_.color_registration = r;
-    options_.bilateral = false;
-    options_.compute_intensity = false;
-    options_.depth_min_m = o.depth_min_m;
-    options_.depth_max_m = o.depth_max_m;
-  }
-  void apply(const PinholeCamera& camera, RgbdFrame& frame) {
-    if (!options_.color_registration.enabled || frame.color.empty()) return;
-    tracking::preprocess(frame, camera, options_, out_);
-    std::swap(frame.color, out_.color);
-  }
-
- private:
-  tracking::PreprocessOptions options_;
-  tracking::PreprocessedFrame out_;
-};
 
 // Reads and fuses every frame with a pose.
 Totals fuse_all(const IntegrateArgs& a, io::FrameSource& src, const std::optional<PoseLookup>& lookup,
-                ColorRegistrar& registrar, tsdf::TsdfVolume& volume) {
+                tracking::ColorRegistrar& registrar, tsdf::TsdfVolume& volume) {
   Totals t;
   Progress progress("frames", a.max_frames ? std::optional<std::size_t>(a.max_frames) : src.frame_count());
   RgbdFrame frame;
@@ -212,7 +191,7 @@ void run(const IntegrateArgs& a) {
   const auto src = io::open_frame_source(a.scan, so);
   const std::optional<PoseLookup> lookup = pose_lookup(a, *src);
   const tracking::ColorRegistration registration = tracking::color_registration_for(a.color_camera, src->color_registered());
-  ColorRegistrar registrar(registration, a.tsdf);
+  tracking::ColorRegistrar registrar(registration, a.tsdf.depth_min_m, a.tsdf.depth_max_m);
   tsdf::TsdfVolume volume(a.tsdf);
   const auto t_start = Clock::now();
   const Totals t = fuse_all(a, *src, lookup, registrar, volume);

@@ -3,11 +3,11 @@
 add_subdirectory(core)          # -> Eigen, TBB, fmt
 add_subdirectory(io)            # -> core
 add_subdirectory(synth)         # -> core
-add_subdirectory(eval)          # -> synth, io, core
 add_subdirectory(registration)  # -> core (nanoflann)
 add_subdirectory(posegraph)     # -> core
 add_subdirectory(scene)         # -> registration, posegraph
 add_subdirectory(tsdf)          # -> core
+add_subdirectory(eval)          # -> synth, io, tsdf, core
 add_subdirectory(odometry)      # -> core
 add_subdirectory(tracking)      # -> odometry, tsdf
 add_subdirectory(pipeline)      # -> tracking, io

@@ -44,6 +44,23 @@ TEST(IcpJacobian, MatchesNumericDifferences) {
   }
 }
 
+// The model raycast from another camera: r = n_m . (M exp(xi) T p - q_m).
+TEST(IcpJacobian, ModelSeenFromAnotherCameraMatchesNumericDifferences) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Pose T = testing::random_pose(rng, 0.5, 0.3);
+    const Pose model_from_ref = testing::random_pose(rng, 0.8, 0.5);
+    const V3 p_cur(U(rng), U(rng), 1.5 + U(rng));
+    const V3 q_m = model_from_ref * T * p_cur + V3(U(rng), U(rng), U(rng)) * 0.05;
+    const V3 n_m = V3(U(rng), U(rng), U(rng)).normalized();
+    auto r = [&](const Vector6d& xi) { return icp_residual<double>(model_from_ref * (se3_exp(xi) * T * p_cur), q_m, n_m); };
+    const V6 analytic = icp_jacobian_in_model<double>(T * p_cur, n_m, model_from_ref.linear());
+    const V6 numeric = numeric_jacobian(r);
+    EXPECT_LE((analytic - numeric).norm(), 1e-7 * (1.0 + analytic.norm())) << "trial " << trial;
+  }
+}
+
 // A smooth analytic image with its exact gradient; depth = that of the
 // warped point (so the sampler never rejects).
 struct AnalyticSampler {

@@ -162,3 +162,38 @@ TEST(Pairs, DeterministicBitForBitAndAcrossThreadCounts) {
 
 }  // namespace
 }  // namespace objscan::odometry::testing
+
+namespace objscan::odometry::testing {
+namespace {
+
+// The model raycast at another pose than the reference (ModelMaps::
+// model_from_ref: after a gap, where the motion predicts the camera): a step
+// of 12 frames (~14 degrees) from a prediction 4 cm and 3 degrees off gives
+// the estimate the model at the reference pose gives; taking those maps as
+// seen from the reference camera does not.
+TEST(Pairs, ModelRaycastAtAPredictedPoseRecoversALargeStep) {
+  Case c = make_case("orbit", true, "", 20, 12);
+  ASSERT_GT(rotation_angle(c.gt), 10.0 * kDeg);
+  const Pose world_from_ref = *c.ref.world_from_camera_gt;
+  // The prediction: the true pose, 4 cm and 3 degrees off.
+  const Pose predicted = *c.cur.world_from_camera_gt * se3_exp((Vector6d() << 0.03, -0.04, 0.02, 0.03, 0.02, -0.02).finished());
+  tsdf::RaycastMaps maps;
+  c.model->volume.raycast(c.seq->camera(), predicted, maps);
+  ModelMaps at_prediction{&maps.vertex_in_camera, &maps.normal_in_camera, c.seq->camera()};
+  at_prediction.model_from_ref = predicted.inverse() * world_from_ref;
+  OdometryOptions o;
+  const PreparedFrame ref = prepare(c.ref, c.seq->camera(), o), cur = prepare(c.cur, c.seq->camera(), o);
+  const Pose guess = world_from_ref.inverse() * predicted;
+  const OdometryResult r = estimate_motion(cur, ref, &at_prediction, guess, o);
+  EXPECT_THAT(r.ref_from_cur, PoseNear(c.gt, 0.5 * kDeg, 0.005));
+  // The same model taken as seen from the reference camera (no pose) is wrong.
+  ModelMaps unposed = at_prediction;
+  unposed.model_from_ref = Pose::Identity();
+  const OdometryResult wrong = estimate_motion(cur, ref, &unposed, guess, o);
+  EXPECT_GT(translation_distance(wrong.ref_from_cur, c.gt), 0.02);
+  const OdometryResult at_ref = estimate_motion(cur, ref, &c.model->model, guess, o);
+  EXPECT_THAT(r.ref_from_cur, PoseNear(at_ref.ref_from_cur, 0.2 * kDeg, 0.002));
+}
+
+}  // namespace
+}  // namespace objscan::odometry::testing

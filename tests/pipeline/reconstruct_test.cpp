@@ -88,6 +88,59 @@ TEST(Reconstruct, ALostScanClaimsNoMesh) {
   EXPECT_EQ(io::read_tum_trajectory(dir / "trajectory.txt").size(), r.frames_tracked);
 }
 
+// A covered lens for a fifth of a second (6 frames) while the camera moves
+// on: the frames are skipped, not fused, tracking resumes, and report.json
+// says which frames and why; the scan is a success.
+TEST(Reconstruct, AGapIsSkippedReportedAndTheScanSucceeds) {
+  const fs::path dir = objscan::testing::make_temp_dir("reconstruct_gap");
+  synth::PathOptions p;
+  p.frames = 40;
+  p.speed = 40.0 / 600.0;
+  testing::SynthSource synth("tabletop", "orbit", p);
+  testing::BlankedSource src(synth, 15, 21);
+  const ReconstructResult r = reconstruct(src, half_resolution(), dir);
+  ASSERT_EQ(r.status, Status::kSuccess) << r.report.dump(2);
+  EXPECT_TRUE(fs::exists(dir / "mesh.ply"));
+  const auto report = nlohmann::json::parse(read_file(dir / "report.json"));
+  EXPECT_EQ(report["status"], "success");
+  ASSERT_EQ(report["gaps"].size(), 1u);
+  const auto& g = report["gaps"][0];
+  const std::int64_t first = synth.ground_truth()[15].index, last = synth.ground_truth()[20].index;
+  EXPECT_EQ(g["first"], first);
+  EXPECT_EQ(g["last"], last);
+  EXPECT_EQ(g["frames"], 6);
+  EXPECT_EQ(g["reason"], tracking::to_string(tracking::LossReason::kNoDepth));
+  EXPECT_EQ(g["resumed"], true);
+  EXPECT_EQ(report["frames"]["tracked"], 34);
+  for (const StampedPose& s : io::read_tum_trajectory(dir / "trajectory.txt"))
+    EXPECT_TRUE(s.index < first || s.index > last) << s.index;
+}
+
+// The lens covered for the last 6 frames: the scan ends while recovering.
+// Partial: the mesh of what was tracked is whole (mesh.ply), the last
+// frames are a gap tracking did not resume after.
+TEST(Reconstruct, AScanThatEndsWhileRecoveringIsPartial) {
+  const fs::path dir = objscan::testing::make_temp_dir("reconstruct_partial");
+  write_file_atomic(dir / "mesh.partial.ply", "stale mesh of an earlier run");
+  synth::PathOptions p;
+  p.frames = 30;
+  p.speed = 30.0 / 600.0;
+  testing::SynthSource synth("tabletop", "orbit", p);
+  testing::BlankedSource src(synth, 24, 30);
+  const ReconstructResult r = reconstruct(src, half_resolution(), dir);
+  ASSERT_EQ(r.status, Status::kPartial);
+  EXPECT_TRUE(r.success);
+  EXPECT_FALSE(r.loss);
+  EXPECT_TRUE(fs::exists(dir / "mesh.ply"));
+  EXPECT_FALSE(fs::exists(dir / "mesh.partial.ply"));
+  const auto report = nlohmann::json::parse(read_file(dir / "report.json"));
+  EXPECT_EQ(report["status"], "partial");
+  ASSERT_EQ(report["gaps"].size(), 1u);
+  EXPECT_EQ(report["gaps"][0]["resumed"], false);
+  EXPECT_EQ(report["gaps"][0]["frames"], 6);
+  EXPECT_EQ(report["frames"]["tracked"], 24);
+}
+
 TEST(Reconstruct, AnchoredToGroundTruthTheTrajectoryIsInTheScenesFrame) {
   ReconstructOptions o = half_resolution();
   o.write_mesh = false;

@@ -46,4 +46,36 @@ class SynthSource : public io::FrameSource {
   synth::RenderBuffers scratch_;
 };
 
+// A source whose frames [blank_begin, blank_end) have no depth (a covered
+// lens): tracking is lost there while the camera moves on, so the frames
+// after the gap continue the path from a pose no odometry links.
+class BlankedSource : public io::FrameSource {
+ public:
+  BlankedSource(io::FrameSource& inner, std::size_t blank_begin, std::size_t blank_end)
+      : inner_(inner), begin_(blank_begin), end_(blank_end) {}
+  std::string_view format_name() const override { return inner_.format_name(); }
+  const std::filesystem::path& path() const override { return inner_.path(); }
+  const PinholeCamera& camera() const override { return inner_.camera(); }
+  const std::string& camera_origin() const override { return inner_.camera_origin(); }
+  double depth_scale_per_m() const override { return inner_.depth_scale_per_m(); }
+  std::optional<std::size_t> frame_count() const override { return inner_.frame_count(); }
+  bool has_timestamps() const override { return inner_.has_timestamps(); }
+  bool has_ground_truth() const override { return inner_.has_ground_truth(); }
+  io::FrameStatus next(RgbdFrame& frame) override {
+    const io::FrameStatus st = inner_.next(frame);
+    if (st == io::FrameStatus::kOk && next_ >= begin_ && next_ < end_) frame.depth_m.fill(0.0f);
+    ++next_;
+    return st;
+  }
+  const std::string& message() const override { return inner_.message(); }
+  void reset() override {
+    inner_.reset();
+    next_ = 0;
+  }
+
+ private:
+  io::FrameSource& inner_;
+  std::size_t begin_, end_, next_ = 0;
+};
+
 }  // namespace objscan::pipeline::testing

@@ -6,6 +6,7 @@
 #include "objscan/hifi/loop_closure.h"
 #include "objscan/posegraph/global_optimization.h"
 #include "objscan/registration/cloud_ops.h"
+#include "objscan/tracking/preprocess.h"
 #include "objscan/tsdf/volume.h"
 
 namespace objscan::hifi {
@@ -52,6 +53,9 @@ Tracked track(Fragment& f, std::span<const ScanFrame> frames, const PinholeCamer
       break;
     }
   }
+  f.gaps = tracker.gaps();
+  if (!f.lost)
+    if (std::optional<tracking::Gap> open = tracker.open_gap()) f.gaps.push_back(*open);  // at the fragment's end
   // The next fragment starts at this one's last tracked frame (shared, so the
   // two are chained exactly), or after a loss at the first frame that failed.
   const std::size_t last = t.positions.empty() ? 0 : t.positions.back();
@@ -86,7 +90,12 @@ posegraph::PoseGraph odometry_graph(const Tracked& t) {
 PointCloud fragment_cloud(std::span<const RgbdFrame* const> frames, const posegraph::PoseGraph& graph,
                           const PinholeCamera& camera, const HifiOptions& o) {
   tsdf::TsdfVolume volume(o.tracker.tsdf);
-  for (std::size_t k = 0; k < frames.size(); ++k) volume.integrate(*frames[k], camera, graph.nodes[k]);
+  // Colour registered to depth as the tracker fuses it (raw Kinect v1 such
+  // as 7-Scenes): the fragment clouds' colours drive coloured ICP (stages 2, 4).
+  tracking::ColorRegistrar registrar(o.tracker.preprocess.color_registration, o.tracker.tsdf.depth_min_m,
+                                     o.tracker.tsdf.depth_max_m);
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    volume.integrate(registrar.registered(camera, *frames[k]), camera, graph.nodes[k]);
   PointCloud cloud = volume.extract_point_cloud();
   if (cloud.points.size() > o.fragment.max_cloud_points)
     cloud = registration::voxel_downsample(cloud, o.fragment.cloud_voxel_m);

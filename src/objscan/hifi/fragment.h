@@ -59,6 +59,7 @@ struct Fragment {
   // failed and has no odometry to this one (stage 2 registers the pair globally).
   bool lost = false;
   std::optional<tracking::LossInfo> loss;
+  std::vector<tracking::Gap> gaps;  // frames rejected inside the fragment before tracking resumed
   std::size_t next_ordinal = 0;  // where the next fragment starts (this one's last frame unless lost)
   FragmentStats stats;
 };

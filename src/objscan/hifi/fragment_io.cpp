@@ -52,6 +52,24 @@ std::optional<tracking::LossInfo> loss_from_json(const json& j) {
                             j.at("detail").get<std::string>()};
 }
 
+json gaps_json(const std::vector<tracking::Gap>& gaps) {
+  json out = json::array();
+  for (const tracking::Gap& g : gaps)
+    out.push_back({{"first", g.first_index}, {"last", g.last_index}, {"frames", g.frames}, {"seconds", g.seconds},
+                   {"reason", tracking::to_string(g.reason)}, {"reason_code", static_cast<int>(g.reason)},
+                   {"detail", g.detail}, {"relocalised", g.relocalised}});
+  return out;
+}
+
+std::vector<tracking::Gap> gaps_from_json(const json& j) {
+  std::vector<tracking::Gap> out;
+  for (const json& g : j)
+    out.push_back({g.at("first").get<std::int64_t>(), g.at("last").get<std::int64_t>(), g.at("frames").get<std::size_t>(),
+                   g.at("seconds").get<double>(), static_cast<tracking::LossReason>(g.at("reason_code").get<int>()),
+                   g.at("detail").get<std::string>(), g.at("relocalised").get<bool>()});
+  return out;
+}
+
 }  // namespace
 
 fs::path fragment_file(const fs::path& outdir, int id, const char* suffix) {
@@ -60,7 +78,7 @@ fs::path fragment_file(const fs::path& outdir, int id, const char* suffix) {
 
 json fragment_json(const Fragment& f) {
   json j = {{"id", f.id}, {"frames", f.frames.size()}, {"lost", f.lost}, {"loss", loss_json(f.loss)},
-            {"next_ordinal", f.next_ordinal}, {"stats", stats_json(f.stats)}};
+            {"gaps", gaps_json(f.gaps)}, {"next_ordinal", f.next_ordinal}, {"stats", stats_json(f.stats)}};
   if (!f.frames.empty()) {
     j["first_frame"] = f.frames.front().index;
     j["last_frame"] = f.frames.back().index;
@@ -93,6 +111,7 @@ std::optional<StoredFragment> read_fragment(const fs::path& outdir, int id, cons
     f.id = id;
     f.lost = meta.at("lost").get<bool>();
     f.loss = loss_from_json(meta.at("loss"));
+    f.gaps = gaps_from_json(meta.at("gaps"));
     f.next_ordinal = meta.at("next_ordinal").get<std::size_t>();
     f.stats = stats_from_json(meta.at("stats"));
     for (const json& x : meta.at("frame_list"))

@@ -9,6 +9,7 @@
 #include "objscan/io/ply.h"
 #include "objscan/io/trajectory_io.h"
 #include "objscan/pipeline/reconstruct.h"
+#include "objscan/tracking/preprocess.h"
 #include "objscan/tsdf/volume.h"
 
 namespace objscan::hifi::detail {
@@ -44,6 +45,8 @@ std::optional<json> reusable(const fs::path& outdir, const std::string& d, const
 tsdf::TsdfVolume integrate(io::FrameSource& source, const HifiOptions& o, const std::vector<PosedFrame>& posed,
                            const StageCallback& cb) {
   tsdf::TsdfVolume volume(o.tracker.tsdf);
+  tracking::ColorRegistrar registrar(o.tracker.preprocess.color_registration, o.tracker.tsdf.depth_min_m,
+                                     o.tracker.tsdf.depth_max_m);
   source.reset();
   RgbdFrame frame;
   std::size_t p = 0;
@@ -56,6 +59,7 @@ tsdf::TsdfVolume integrate(io::FrameSource& source, const HifiOptions& o, const 
       throw_for_file(source.path().string(),
                      "frame {} changed between the fragment and integration stages (read: {}, index {})",
                      posed[p].pose.index, io::to_string(st), frame.index);
+    registrar.apply(source.camera(), frame);  // colour registered to depth, as the tracker fuses it
     volume.integrate(frame, source.camera(), posed[p].pose.world_from_camera);
     ++p;
     if (cb) cb("integration", p, posed.size());

@@ -51,8 +51,7 @@ NormalEquations accumulate(const PyramidLevel& current, const IcpModel& model, c
           if ((p - q).squaredNorm() > max_d2) continue;
           if constexpr (kPosed) {
             if ((Rm * (R * pn[x])).dot(nq) < gates.min_normal_cos) continue;
-            // n . (Rm exp(xi) p_ref + tm - q): the Jacobian of (Rm^T n) . p_ref.
-            row.add(icp_jacobian(p_ref, Eigen::Vector3f(Rm.transpose() * nq)), r, 1.0f);
+            row.add(icp_jacobian_in_model<float>(p_ref, nq, Rm), r, 1.0f);
           } else {
             if ((R * pn[x]).dot(nq) < gates.min_normal_cos) continue;
             row.add(icp_jacobian(p, nq), r, 1.0f);

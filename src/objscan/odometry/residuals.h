@@ -56,6 +56,15 @@ inline Vec6<S> icp_jacobian(const Vec3<S>& p_in_ref, const Vec3<S>& n) {
   return J;
 }
 
+// The model raycast from another camera (model_from_ref = (R_m, t_m), e.g.
+// at the pose a gap's motion predicts): r = n_m . (R_m T p + t_m - q_m) with
+// q_m, n_m in the model camera; d r / d xi = icp_jacobian(T p, R_m^T n_m).
+template <typename S>
+inline Vec6<S> icp_jacobian_in_model(const Vec3<S>& p_in_ref, const Vec3<S>& n_in_model,
+                                     const Eigen::Matrix<S, 3, 3>& R_model_from_ref) {
+  return icp_jacobian<S>(p_in_ref, Vec3<S>(R_model_from_ref.transpose() * n_in_model));
+}
+
 // ---- E_rgbd, eq. (3) of Choi 2016 / Kerl 2013 eq. (3)-(5): photometric ------
 // The reference pixel's point p_ref (its depth back-projected) is warped into
 // the current camera, p_cur = T^-1 p_ref = R_cr p_ref + t_cr, projected by the

@@ -138,9 +138,10 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   if (!r.loss && tracker.state() == tracking::TrackState::kRecovering) {
     // The scan ended while recovering: the frames since the failure are not in the model.
     r.unfinished_gap = tracker.open_gap();
-    if (tracker.trajectory().empty()) {
+    // Partial only if most of the scan is in the model.
+    if (r.unfinished_gap->frames > tracker.trajectory().size()) {
       r.loss = tracker.pending_failure();
-      r.loss->detail = "no frame could be tracked: " + r.loss->detail;
+      r.loss->detail = "the scan ended before tracking recovered: " + r.loss->detail;
     }
     r.status = r.loss ? Status::kLost : Status::kPartial;
   }

@@ -14,8 +14,9 @@
 //                     median ms, frames/s, options, version, input.
 // Status: success when every frame was tracked or tracking resumed after
 // each gap; partial when the scan ended while tracking was being recovered
-// (its last frames are not fused; the mesh is mesh.ply); lost when recovery
-// failed for TrackerOptions::recovery_s (mesh.partial.ply, exit 3).
+// (its last frames are not fused; the mesh is mesh.ply), unless those are
+// more than the tracked ones; lost when recovery failed for
+// TrackerOptions::recovery_s (mesh.partial.ply, exit 3).
 // report.json is written last; a stale mesh.ply (mesh.partial.ply) of an
 // earlier run is removed when this one is lost (succeeds).
 #pragma once
@@ -71,7 +72,7 @@ struct StageMedians {
 
 enum class Status {
   kSuccess,  // every frame tracked, or tracking resumed after each gap
-  kPartial,  // the scan ended while tracking was being recovered: its last frames are not fused
+  kPartial,  // the scan ended while tracking was being recovered: its last frames (fewer than the tracked) are not fused
   kLost,     // recovery failed: the rest of the scan is not fused
 };
 const char* to_string(Status status);

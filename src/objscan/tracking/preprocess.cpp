@@ -136,4 +136,28 @@ void preprocess(const RgbdFrame& in, const PinholeCamera& camera, const Preproce
     out.intensity = ImageF();
 }
 
+ColorRegistrar::ColorRegistrar(const ColorRegistration& registration, double depth_min_m, double depth_max_m) {
+  options_.color_registration = registration;
+  options_.bilateral = false;
+  options_.compute_intensity = false;
+  options_.depth_min_m = depth_min_m;
+  options_.depth_max_m = depth_max_m;
+}
+
+void ColorRegistrar::apply(const PinholeCamera& camera, RgbdFrame& frame) {
+  if (!options_.color_registration.enabled || frame.color.empty()) return;
+  preprocess(frame, camera, options_, out_);
+  std::swap(frame.color, out_.color);
+}
+
+const RgbdFrame& ColorRegistrar::registered(const PinholeCamera& camera, const RgbdFrame& frame) {
+  if (!options_.color_registration.enabled || frame.color.empty()) return frame;
+  preprocess(frame, camera, options_, out_);
+  copy_.depth_m = frame.depth_m;
+  std::swap(copy_.color, out_.color);
+  copy_.index = frame.index;
+  copy_.timestamp_s = frame.timestamp_s;
+  return copy_;
+}
+
 }  // namespace objscan::tracking

@@ -53,4 +53,22 @@ void preprocess(const RgbdFrame& in, const PreprocessOptions& options, Preproces
 // The bilateral filter alone, on an already gated depth image.
 void bilateral_filter(const ImageF& depth_m, const PreprocessOptions& options, ImageF& out);
 
+// Colour resampled onto the depth camera (color_registration.h) for frames
+// fused outside the tracker (objscan integrate, the high-fidelity pipeline's
+// fragment clouds and final fusion), as the tracker's preprocessing does.
+// Does nothing where the registration is off or the frame has no colour.
+class ColorRegistrar {
+ public:
+  ColorRegistrar(const ColorRegistration& registration, double depth_min_m, double depth_max_m);
+  // Replaces frame.color by the registered colour.
+  void apply(const PinholeCamera& camera, RgbdFrame& frame);
+  // `frame` itself, or a copy with the registered colour (valid until the next call).
+  const RgbdFrame& registered(const PinholeCamera& camera, const RgbdFrame& frame);
+
+ private:
+  PreprocessOptions options_;
+  PreprocessedFrame out_;
+  RgbdFrame copy_;
+};
+
 }  // namespace objscan::tracking

@@ -12,6 +12,11 @@ PACKAGES=(
   # dataset: download (libcurl), the SLURM test (a single-node SLURM with munge),
   # the local HTTP test server (python3)
   libcurl4-openssl-dev slurm-wlm munge python3
+  # record (issue 20): OpenNI2 cameras, the window (GLFW, OpenGL 3.3, Dear ImGui),
+  # its tests under a virtual display (Xvfb with Mesa's software GL)
+  libopenni2-dev libglfw3-dev libgl-dev libimgui-dev xvfb xauth libgl1-mesa-dri
+  # the Python module (issue 23) and the recording formats it reads
+  pybind11-dev python3-dev python3-numpy python3-pytest zlib1g-dev libbz2-dev liblz4-dev
 )
 
 missing=()

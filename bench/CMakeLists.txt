@@ -24,3 +24,8 @@ objscan_layer_benchmark(posegraph objscan::posegraph)
 # register_fragments / refine_registration on synth fragments and on Open3D's
 # ICL-NUIM fragments (OBJSCAN_SCENE_BENCH_DIR, from bench/open3d_reconstruction.py).
 objscan_layer_benchmark(scene objscan::scene objscan::synth objscan::io)
+# The confusion table of the tracker's validation on labelled estimates (issue 19).
+add_executable(calibrate_validation calibrate_validation.cpp)
+target_link_libraries(calibrate_validation PRIVATE objscan::pipeline objscan::tracking objscan::io CLI11::CLI11
+                                                   fmt::fmt nlohmann_json::nlohmann_json)
+objscan_target_options(calibrate_validation)

@@ -90,14 +90,18 @@ def write_log(path, numbers, poses):
 
 # --- Open3D legacy hybrid odometry, frame to frame ---------------------------------------
 
-def legacy_hybrid(frames, k):
-    intr = o3d.camera.PinholeCameraIntrinsic(640, 480, k[0, 0], k[1, 1], k[0, 2], k[1, 2])
+def legacy_hybrid(frames, k, depth_scale=DEPTH_SCALE, failed=None):
+    """Chained frame-to-frame hybrid odometry over frames (number, depth uint16, colour); a pair
+    that Open3D reports failed is chained as no motion (as make_fragments does) and its frame
+    number appended to `failed` when given. Returns (poses, pairs per second, failed pairs)."""
+    h, w = frames[0][1].shape
+    intr = o3d.camera.PinholeCameraIntrinsic(w, h, k[0, 0], k[1, 1], k[0, 2], k[1, 2])
     option = o3d.pipelines.odometry.OdometryOption()
     jac = o3d.pipelines.odometry.RGBDOdometryJacobianFromHybridTerm()
 
     def rgbd(f):
         return o3d.geometry.RGBDImage.create_from_color_and_depth(
-            o3d.geometry.Image(f[2]), o3d.geometry.Image(f[1]), depth_scale=DEPTH_SCALE, depth_trunc=DEPTH_MAX_M,
+            o3d.geometry.Image(f[2]), o3d.geometry.Image(f[1]), depth_scale=depth_scale, depth_trunc=DEPTH_MAX_M,
             convert_rgb_to_intensity=True)
 
     poses, failures = [np.eye(4)], 0
@@ -109,9 +113,11 @@ def legacy_hybrid(frames, k):
         if not ok:
             failures += 1
             trans = np.eye(4)
+            if failed is not None:
+                failed.append(f[0])
         poses.append(poses[-1] @ trans)  # trans: prev_from_cur
         prev = cur
-    return poses, (len(frames) - 1) / (time.perf_counter() - t0), failures
+    return poses, (len(frames) - 1) / max(time.perf_counter() - t0, 1e-9), failures
 
 
 # --- Open3D tensor frame-to-model SLAM (CPU) ---------------------------------------------

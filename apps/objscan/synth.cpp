@@ -13,6 +13,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "objscan/core/atomic_file.h"
@@ -135,8 +136,10 @@ void run(const SynthArgs& a) {
 
 void add_synth(CLI::App& sub) {
   auto a = std::make_shared<SynthArgs>();
-  sub.add_option("--scene", a->scene, "scene: tabletop, textureless, floor, wall")->capture_default_str();
-  sub.add_option("--path", a->path, "camera path: orbit, fast, wall, floor")->capture_default_str();
+  sub.add_option("--scene", a->scene, fmt::format("scene: {}", fmt::join(synth::scene_names(), ", ")))
+      ->capture_default_str();
+  sub.add_option("--path", a->path, fmt::format("camera path: {}", fmt::join(synth::path_names(), ", ")))
+      ->capture_default_str();
   sub.add_option("--frames", a->frames, "number of frames (30 per second)")->capture_default_str();
   sub.add_option("--noise", a->noise, "sensor model: carmine (PrimeSense Carmine) or none (exact)")
       ->capture_default_str();

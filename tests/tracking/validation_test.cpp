@@ -59,5 +59,38 @@ TEST(Validation, JumpsNoHandHeldCameraMakesAreRejectedScaledByTheTime) {
   EXPECT_EQ(validate(r, Method::kHybrid, frame_s, o).reason, LossReason::kImpossibleMotion);
 }
 
+// Against the scan's recent frames (issue 19's calibration): blur raises a
+// right estimate's photometric RMSE (4.5x its median on 7-Scenes at 5
+// frames/s) and is accepted; reference pixels that stop landing on the
+// frame's depth and texture between consecutive frames are a wrong estimate,
+// while after a gap (an older reference, less of it in view) they are not.
+TEST(Validation, AgainstTheRecentFramesBlurPassesAndLostTexturedSupportDoesNot) {
+  const ValidationOptions o;
+  const double frame_s = 1.0 / 30.0;
+  auto sharp = good_result();
+  sharp.rgbd.rmse = 0.008;  // 6.6x is still below the absolute limit
+  ValidationHistory h;
+  for (int i = 0; i < o.min_history; ++i) h.add(sharp, frame_s);
+  auto r = sharp;
+  EXPECT_TRUE(validate(r, Method::kHybrid, frame_s, o, &h).ok());
+  r.rgbd.rmse = 4.5 * sharp.rgbd.rmse;
+  EXPECT_TRUE(validate(r, Method::kHybrid, frame_s, o, &h).ok());
+  r.rgbd.rmse = 1.1 * o.max_rgbd_rmse_growth * sharp.rgbd.rmse;
+  ASSERT_LT(r.rgbd.rmse, o.max_rgbd_rmse);
+  EXPECT_EQ(validate(r, Method::kHybrid, frame_s, o, &h).reason, LossReason::kResidualTooHigh);
+  r = good_result();
+  r.rgbd.inlier_ratio = 0.9 * (1.0 - o.max_rgbd_inlier_drop) * good_result().rgbd.inlier_ratio;
+  const Verdict v = validate(r, Method::kHybrid, frame_s, o, &h);
+  EXPECT_EQ(v.reason, LossReason::kPoorFit);
+  EXPECT_NE(v.detail.find("photometric inliers"), std::string::npos) << v.detail;
+  EXPECT_TRUE(validate(r, Method::kHybrid, 10 * frame_s, o, &h).ok());  // after a gap
+  EXPECT_TRUE(validate(r, Method::kHybrid, frame_s, o).ok());           // without history
+  r.rgbd.inliers = o.min_inliers - 1;                                   // too few photometric inliers to judge by
+  EXPECT_TRUE(validate(r, Method::kHybrid, frame_s, o, &h).ok());
+  r = good_result();
+  r.rgbd.inlier_ratio = 1.1 * (1.0 - o.max_rgbd_inlier_drop) * good_result().rgbd.inlier_ratio;
+  EXPECT_TRUE(validate(r, Method::kHybrid, frame_s, o, &h).ok());
+}
+
 }  // namespace
 }  // namespace objscan::tracking

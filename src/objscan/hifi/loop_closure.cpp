@@ -1,5 +1,6 @@
 #include "objscan/hifi/loop_closure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -32,7 +33,9 @@ std::optional<posegraph::PoseGraphEdge> align_pair(const Keyframe& a, const Keyf
   const odometry::OdometryResult r =
       odometry::estimate_motion(b.prepared, a.prepared, nullptr, guess, o.tracker.odometry);
   const double seconds = tracking::seconds_between(o.tracker, a.index, a.timestamp_s, b.index, b.timestamp_s);
-  if (!tracking::validate(r, o.tracker.odometry.method, seconds, o.tracker.validation).ok()) return std::nullopt;
+  tracking::ValidationOptions vo = o.tracker.validation;
+  vo.min_agreement = std::max(vo.min_agreement, o.fragment.min_loop_agreement);
+  if (!tracking::validate(r, o.tracker.odometry.method, seconds, vo).ok()) return std::nullopt;
   const Pose correction = guess.inverse() * r.ref_from_cur;
   if (correction.translation().norm() > o.fragment.max_loop_correction_m ||
       rotation_angle(correction) * 180.0 / std::numbers::pi > o.fragment.max_loop_correction_deg)

@@ -2,7 +2,8 @@
 // "keyframe loop closure"; Choi, Zhou, Koltun 2015 sec. 3): each pair of
 // keyframes (a, b) is aligned frame to frame by the hybrid odometry from the
 // tracker's relative pose; an estimate that tracking::validate accepts (over
-// the b - a frames between them) and that corrects the tracker by less than
+// the b - a frames between them, with ICP agreement of at least
+// min_loop_agreement) and that corrects the tracker by less than
 // max_loop_correction becomes an uncertain edge a <- b.
 #pragma once
 

@@ -29,6 +29,8 @@ void FragmentOptions::check() const {
           "hifi fragment max_loop_correction_m must be > 0, got {}", max_loop_correction_m);
   require(std::isfinite(max_loop_correction_deg) && max_loop_correction_deg > 0.0,
           "hifi fragment max_loop_correction_deg must be > 0, got {}", max_loop_correction_deg);
+  require(std::isfinite(min_loop_agreement) && min_loop_agreement >= 0.0 && min_loop_agreement <= 1.0,
+          "hifi fragment min_loop_agreement must be in [0, 1], got {}", min_loop_agreement);
   require(max_cloud_points >= 1000, "hifi fragment max_cloud_points must be >= 1000, got {}", max_cloud_points);
   require(std::isfinite(cloud_voxel_m) && cloud_voxel_m > 0.0, "hifi fragment cloud_voxel_m must be > 0, got {}",
           cloud_voxel_m);
@@ -58,6 +60,7 @@ nlohmann::json fragment_options_json(const HifiOptions& o) {
                    {"max_correspondence_distance_m", f.max_correspondence_distance_m},
                    {"max_loop_correction_m", f.max_loop_correction_m},
                    {"max_loop_correction_deg", f.max_loop_correction_deg},
+                   {"min_loop_agreement", f.min_loop_agreement},
                    {"max_cloud_points", f.max_cloud_points},
                    {"cloud_voxel_m", f.cloud_voxel_m}};
   return j;

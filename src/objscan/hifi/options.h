@@ -26,6 +26,11 @@ struct FragmentOptions {
   // relative pose is not a loop closure (a wrong basin, not drift).
   double max_loop_correction_m = 0.3;
   double max_loop_correction_deg = 20.0;
+  // ICP agreement a loop pair needs (the tracker's validation.min_agreement
+  // if higher). Stricter than tracking: a loop pair has no recent frames to
+  // be compared with, and one wrong edge bends the whole fragment (at 0.70,
+  // tests/hifi/lost_test's fragment was placed 50 cm off).
+  double min_loop_agreement = 0.75;
   // Fragment clouds with more points are voxel-downsampled at cloud_voxel_m.
   std::size_t max_cloud_points = 250000;
   double cloud_voxel_m = 0.01;

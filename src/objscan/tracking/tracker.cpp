@@ -121,7 +121,7 @@ void Tracker::accept(const RgbdFrame& frame, const Pose& world_from_camera, std:
   }
   last_relocalisation_s_.reset();
   relocalisation_round_ = 0;
-  if (initialised_) history_.add(report_.odometry);
+  if (initialised_) history_.add(report_.odometry, seconds_since_reference(frame));
   if (keyframes_.empty() || pose_distance(keyframes_.back(), world_from_camera) >= 1.0) keyframes_.push_back(world_from_camera);
   world_from_reference_ = world_from_camera;
   reference_index_ = frame.index;

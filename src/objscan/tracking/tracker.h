@@ -195,6 +195,8 @@ class Tracker {
   const TrackerOptions& options() const { return options_; }
   // The model as last raycast (at the last good pose, model_camera()'s size).
   const tsdf::RaycastMaps& model() const { return model_; }
+  // The accepted frames' residuals and agreement the next frame is judged against.
+  const ValidationHistory& history() const { return history_; }
 
  private:
   bool initialise(const RgbdFrame& frame);

@@ -42,6 +42,8 @@ void ValidationOptions::check() const {
   require(std::isfinite(max_rgbd_rmse_growth) && max_rgbd_rmse_growth >= 1.0,
           "validation max_rgbd_rmse_growth must be >= 1, got {}", max_rgbd_rmse_growth);
   require(unit(max_agreement_drop), "validation max_agreement_drop must be in [0, 1], got {}", max_agreement_drop);
+  require(unit(max_rgbd_inlier_drop), "validation max_rgbd_inlier_drop must be in [0, 1], got {}",
+          max_rgbd_inlier_drop);
   require(min_history >= 1 && min_history <= static_cast<int>(ValidationHistory::kWindow),
           "validation min_history must be in [1, {}], got {}", ValidationHistory::kWindow, min_history);
 }
@@ -50,11 +52,13 @@ double icp_agreement(const odometry::OdometryResult& r) {
   return r.icp.correspondences > 0 ? double(r.icp.agreeing) / r.icp.correspondences : 0.0;
 }
 
-void ValidationHistory::add(const odometry::OdometryResult& r) {
+void ValidationHistory::add(const odometry::OdometryResult& r, double elapsed_s) {
   const std::size_t slot = count_ % kWindow;
   icp_rmse_[slot] = r.icp.rmse;
   rgbd_rmse_[slot] = r.rgbd.rmse;
   agreement_[slot] = icp_agreement(r);
+  rgbd_ratio_[slot] = r.rgbd.inlier_ratio;
+  interval_s_[slot] = elapsed_s;
   ++count_;
 }
 
@@ -90,8 +94,8 @@ Verdict check_explained(const odometry::OdometryResult& r, odometry::Method meth
 }
 
 // Agreement and residuals, absolute and against the scan's recent frames.
-Verdict check_agreement(const odometry::OdometryResult& r, odometry::Method method, const ValidationOptions& o,
-                        const ValidationHistory* h) {
+Verdict check_agreement(const odometry::OdometryResult& r, odometry::Method method, double elapsed_s,
+                        const ValidationOptions& o, const ValidationHistory* h) {
   using odometry::Method;
   const bool use_icp = method != Method::kRgbd;
   const bool use_rgbd = method == Method::kRgbd || (method == Method::kHybrid && r.rgbd.inliers >= o.min_inliers);
@@ -115,6 +119,13 @@ Verdict check_agreement(const odometry::OdometryResult& r, odometry::Method meth
       max_rmse = std::min(max_rmse, o.max_rgbd_rmse_growth * std::max(h->median_rgbd_rmse(), 0.004));
     if (r.rgbd.rmse > max_rmse)
       return fail(LossReason::kResidualTooHigh, fmt::format("photometric RMSE {:.3f} > {:.3f}", r.rgbd.rmse, max_rmse));
+    const bool consecutive = relative && elapsed_s <= 1.5 * h->median_interval_s();
+    const double min_ratio = consecutive ? (1.0 - o.max_rgbd_inlier_drop) * h->median_rgbd_inlier_ratio() : 0.0;
+    if (r.rgbd.inlier_ratio < min_ratio)
+      return fail(LossReason::kPoorFit,
+                  fmt::format("photometric inliers {:.0f}% of the usable pixels (recent median "
+                              "{:.0f}%, need {:.0f}%)",
+                              100.0 * r.rgbd.inlier_ratio, 100.0 * h->median_rgbd_inlier_ratio(), 100.0 * min_ratio));
   }
   return {};
 }
@@ -124,6 +135,8 @@ Verdict check_agreement(const odometry::OdometryResult& r, odometry::Method meth
 double ValidationHistory::median_icp_rmse() const { return median_of(icp_rmse_, size()); }
 double ValidationHistory::median_rgbd_rmse() const { return median_of(rgbd_rmse_, size()); }
 double ValidationHistory::median_agreement() const { return median_of(agreement_, size()); }
+double ValidationHistory::median_rgbd_inlier_ratio() const { return median_of(rgbd_ratio_, size()); }
+double ValidationHistory::median_interval_s() const { return median_of(interval_s_, size()); }
 
 Verdict validate(const odometry::OdometryResult& r, odometry::Method method, double elapsed_s,
                  const ValidationOptions& o, const ValidationHistory* history) {
@@ -131,7 +144,7 @@ Verdict validate(const odometry::OdometryResult& r, odometry::Method method, dou
   if (r.stop == StopReason::kTooFewCorrespondences || r.stop == StopReason::kNumericalFailure)
     return fail(LossReason::kOdometryFailed, fmt::format("odometry stopped: {}", odometry::to_string(r.stop)));
   if (Verdict v = check_explained(r, method, o); !v.ok()) return v;
-  if (Verdict v = check_agreement(r, method, o, history); !v.ok()) return v;
+  if (Verdict v = check_agreement(r, method, elapsed_s, o, history); !v.ok()) return v;
   if (o.reject_degenerate && r.degenerate)
     return fail(LossReason::kDegenerate, fmt::format("smallest eigenvalue {:.3g}", r.min_eigenvalue));
   const double dt = std::max(elapsed_s, 0.0);

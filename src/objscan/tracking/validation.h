@@ -25,7 +25,7 @@
 // (orbits, object scans at strides 1-12, walls, floors, garbage frames)
 // tracked and re-estimated from guesses 3-25 degrees and 5-35 cm off the
 // truth, and every frame of 7-Scenes, ICL-NUIM and a RealSense scan
-// (bench/calibrate_validation.py prints the confusion table).
+// (bench/calibrate_validation prints the confusion table).
 #pragma once
 
 #include <array>
@@ -56,8 +56,12 @@ struct ValidationOptions {
   double min_inlier_ratio = 0.15;
   int min_inliers = 300;            // and at least this many inliers (at the finest level used)
   // ICP agreement: of the points that found a model surface, the share
-  // within the sensor's noise of it (icp and hybrid).
-  double min_agreement = 0.75;
+  // within the sensor's noise of it (icp and hybrid). 0.70: 7-Scenes at
+  // 3.75 frames/s (6 degrees between frames) has right estimates at 0.746
+  // where a scan's median is 0.88; on the labelled estimates 0.70 instead of
+  // 0.75 accepts 2 more wrong ones of 522 (the drop against the scan's
+  // median, max_agreement_drop, catches the rest).
+  double min_agreement = 0.70;
   double max_icp_rmse_m = 0.03;     // largest accepted point-to-plane RMSE, metres (real Kinect data: up to ~1.6 cm)
   // Largest accepted photometric RMSE, intensity in [0, 1] (rgbd, and hybrid
   // where the photometric term has min_inliers pixels; real scans: <= 0.022).
@@ -67,11 +71,24 @@ struct ValidationOptions {
   double max_rotation_deg_per_s = 360.0;  // camera rotation speed (12 degrees per frame at 30 Hz)
   // Against ValidationHistory (once it holds min_history frames): the ICP
   // RMSE at most max_rmse_growth, the photometric RMSE at most
-  // max_rgbd_rmse_growth times its recent median, and the agreement at least
-  // its recent median minus max_agreement_drop.
+  // max_rgbd_rmse_growth times its recent median, the agreement at least
+  // its recent median minus max_agreement_drop, and, between consecutive
+  // frames (elapsed at most 1.5 times the recent median interval) where the
+  // photometric term has min_inliers, its inlier ratio at least
+  // 1 - max_rgbd_inlier_drop times its recent median: reference pixels that
+  // no longer land on consistent depth and texture are the sign of a wrong
+  // estimate that geometry alone cannot see, while blur at speed raises the
+  // RMSE of a right one (7-Scenes at 5 frames/s: 4.5x). (After a gap the
+  // reference is older, less of it is in view, and the test does not apply.)
+  // On the labelled estimates of bench/calibrate_validation (synthetic
+  // orbits, object scans at strides 2-6, a wall; 7-Scenes, ICL-NUIM, a
+  // RealSense scan) growth 3 alone accepted 68 wrong of 241 and rejected 40
+  // correct of 2838 and 2 real frames of 1125; growth 6 with a 15% inlier
+  // drop: 26, 20, 0.
   double max_rmse_growth = 2.0;
-  double max_rgbd_rmse_growth = 3.0;
+  double max_rgbd_rmse_growth = 6.0;
   double max_agreement_drop = 0.2;
+  double max_rgbd_inlier_drop = 0.15;
   int min_history = 5;
 
   // Throws InvalidArgument naming the field for unusable values.
@@ -93,15 +110,18 @@ class ValidationHistory {
  public:
   static constexpr std::size_t kWindow = 10;  // frames remembered
 
-  void add(const odometry::OdometryResult& accepted);
+  // An accepted estimate spanning elapsed_s seconds.
+  void add(const odometry::OdometryResult& accepted, double elapsed_s);
   std::size_t size() const { return count_ < kWindow ? count_ : kWindow; }
   // Medians over the remembered frames (0 when empty).
   double median_icp_rmse() const;
   double median_rgbd_rmse() const;
   double median_agreement() const;
+  double median_rgbd_inlier_ratio() const;
+  double median_interval_s() const;
 
  private:
-  std::array<double, kWindow> icp_rmse_{}, rgbd_rmse_{}, agreement_{};
+  std::array<double, kWindow> icp_rmse_{}, rgbd_rmse_{}, agreement_{}, rgbd_ratio_{}, interval_s_{};
   std::size_t count_ = 0;
 };
 

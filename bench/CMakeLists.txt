@@ -29,3 +29,7 @@ add_executable(calibrate_validation calibrate_validation.cpp)
 target_link_libraries(calibrate_validation PRIVATE objscan::pipeline objscan::tracking objscan::io CLI11::CLI11
                                                    fmt::fmt nlohmann_json::nlohmann_json)
 objscan_target_options(calibrate_validation)
+
+# objscan record headless: encode + write + zip frames/s at PNG levels and encoder counts.
+objscan_benchmark(bench_record SOURCES bench_record.cpp DEPS objscan::capture)
+target_compile_definitions(bench_record PRIVATE OBJSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,6 @@ target_compile_definitions(objscan_testing PRIVATE OBJSCAN_SOURCE_DIR_DEFAULT="$
   OBJSCAN_BINARY_DEFAULT="$<TARGET_FILE:objscan>")
 
 # Tests mirror src/objscan/<layer> (CLI tests sit with the layer they exercise).
-foreach(layer core io synth eval registration posegraph scene tsdf odometry tracking pipeline hifi dataset)
+foreach(layer core io synth eval registration posegraph scene tsdf odometry tracking pipeline hifi dataset capture)
   add_subdirectory(${layer})
 endforeach()

@@ -149,7 +149,7 @@ void add_info(CLI::App& sub) {
   sub.add_option("scan", a->scan, "scan: Redwood .zip or folder, TUM, 7-Scenes/3DMatch or Open3D folder")
       ->required();
   sub.add_flag("--json", a->json, "print JSON instead of text");
-  sub.add_option("--format", a->format, "layout: auto, redwood, tum, 7scenes, open3d")->capture_default_str();
+  sub.add_option("--format", a->format, "layout: auto, redwood, tum, 7scenes, open3d, oni")->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K text)");
   sub.add_option("--camera", a->camera, "intrinsics as fx,fy,cx,cy");
   a->fx_opt = sub.add_option("--fx", a->fx, "focal length x (with --fy --cx --cy)");

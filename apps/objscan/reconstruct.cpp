@@ -4,6 +4,9 @@
 // report. Exit 0 when tracking held; 3 when the scan was lost (one line
 // saying at which frame and why; no mesh.ply is written, mesh.partial.ply
 // holds what was fused before).
+#include "objscan/pipeline/reconstruct.h"
+
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -13,7 +16,6 @@
 
 #include "objscan/core/progress.h"
 #include "objscan/io/frame_source.h"
-#include "objscan/pipeline/reconstruct.h"
 #include "reconstruct_hifi.h"
 #include "subcommands.h"
 #include "version.h"
@@ -23,6 +25,28 @@ namespace objscan::cli {
 namespace {
 
 constexpr int kExitLost = 3;
+
+// --json-progress: {"progress": {"done": N, "total": M, "status": "tracking"}}
+// lines on stdout, at most five a second (and the last one).
+class JsonProgress {
+ public:
+  JsonProgress(bool on, std::optional<std::size_t> total) : on_(on), total_(total) {}
+  void update(std::size_t done, const std::string& status, bool last = false) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (!last && now - printed_ < std::chrono::milliseconds(200)) return;
+    printed_ = now;
+    nlohmann::json p = {{"done", done}, {"status", status}};
+    p["total"] = total_ ? nlohmann::json(*total_) : nlohmann::json(nullptr);
+    fmt::print("{}\n", nlohmann::json{{"progress", p}}.dump());
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_;
+  std::optional<std::size_t> total_;
+  std::chrono::steady_clock::time_point printed_{};
+};
 
 struct ReconstructArgs {
   std::string scan;
@@ -42,6 +66,7 @@ struct ReconstructArgs {
   std::size_t max_frames = 0;
   int threads = 0;
   bool json = false;
+  bool json_progress = false;  // one JSON line per progress update on stdout (objscan record's jobs read them)
   bool no_prefetch = false;
   bool no_mesh = false;
   bool anchor_gt = false;
@@ -137,12 +162,17 @@ void run(const ReconstructArgs& a) {
     return;
   }
   const pipeline::ReconstructOptions options = make_options(a, src->color_registered());
-  Progress progress("frames", a.max_frames ? std::optional<std::size_t>(a.max_frames) : src->frame_count());
+  const auto total = a.max_frames ? std::optional<std::size_t>(a.max_frames) : src->frame_count();
+  Progress progress("frames", total);
+  if (a.json_progress) progress.set_enabled(false);
+  JsonProgress json_progress(a.json_progress, total);
   const pipeline::ReconstructResult r =
       pipeline::reconstruct(*src, options, a.output, [&](const tracking::FrameReport& f, std::size_t done) {
         progress.update(done, tracking::to_string(f.state));
+        json_progress.update(done, tracking::to_string(f.state));
       });
   progress.finish();
+  json_progress.update(r.frames_read, pipeline::to_string(r.status), true);
   if (a.json)
     fmt::print("{}\n", r.report.dump(2));
   else
@@ -157,7 +187,7 @@ void run(const ReconstructArgs& a) {
 
 void add_reconstruct(CLI::App& sub) {
   auto a = std::make_shared<ReconstructArgs>();
-  sub.add_option("scan", a->scan, "the scan (Redwood zip or folder, TUM, 7-Scenes, Open3D layout)")->required();
+  sub.add_option("scan", a->scan, "the scan (Redwood zip or folder, TUM, 7-Scenes, Open3D layout, .oni)")->required();
   sub.add_option("-o,--output", a->output, "output folder: mesh.ply, trajectory.txt/.log, report.json")->required();
   sub.add_option("--odometry", a->method, "objective: hybrid (eq. 1), icp, rgbd")->capture_default_str();
   sub.add_option("--lambda", a->lambda_rgbd, "weight of the photometric term in eq. (1), on unitless (scale-normalised) residuals")
@@ -182,10 +212,13 @@ void add_reconstruct(CLI::App& sub) {
   sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
   add_frame_selection(sub, a->frames);
   sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
-  sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d")->capture_default_str();
+  sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d, oni")->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K), overriding the scan's");
   sub.add_option("--color-camera", a->color_camera, std::string(kColorCameraHelp))->capture_default_str();
   sub.add_flag("--json", a->json, "print report.json instead of the summary");
+  sub.add_flag("--json-progress", a->json_progress,
+               "print progress as JSON lines on stdout ({\"progress\": {\"done\", \"total\", \"status\"}}) "
+               "instead of the terminal's progress bar");
   sub.add_flag("--no-prefetch", a->no_prefetch, "decode frames on the tracking thread (no pipelined I/O)");
   sub.add_flag("--no-mesh", a->no_mesh, "skip mesh extraction (trajectory and report only)");
   sub.add_flag("--anchor-gt", a->anchor_gt,

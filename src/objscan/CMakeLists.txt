@@ -13,3 +13,4 @@ add_subdirectory(tracking)      # -> odometry, tsdf
 add_subdirectory(pipeline)      # -> tracking, io
 add_subdirectory(hifi)          # -> pipeline, scene, tracking
 add_subdirectory(dataset)       # -> io
+add_subdirectory(capture)       # -> io, synth, tracking (dataset: catalog categories, child jobs)

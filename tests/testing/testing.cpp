@@ -65,9 +65,9 @@ Pose random_pose(std::mt19937_64& rng, double max_angle_rad, double max_t) {
   return T;
 }
 
-CliRun run_objscan(const std::string& args) {
+CliRun run_objscan(const std::string& args, const std::string& prefix) {
   CliRun r;
-  const std::string cmd = objscan_binary().string() + " " + args + " 2>&1";
+  const std::string cmd = prefix + objscan_binary().string() + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];

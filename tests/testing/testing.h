@@ -27,8 +27,9 @@ struct CliRun {
   int code = -1;
   std::string out;
 };
-// Runs `objscan <args>` (args as a shell would split them) and waits for it.
-CliRun run_objscan(const std::string& args);
+// Runs `objscan <args>` (args as a shell would split them) and waits for it;
+// `prefix` goes before the binary (e.g. "xvfb-run -a ").
+CliRun run_objscan(const std::string& args, const std::string& prefix = "");
 // The committed fixtures under tests/data.
 std::filesystem::path fixtures_dir();
 // A fresh, empty temporary folder for one test, removed by the caller or left in /tmp.

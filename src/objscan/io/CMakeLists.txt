@@ -9,3 +9,14 @@ objscan_library(io
     ply.cpp ply_header.cpp ply_write.cpp trajectory_io.cpp
   PUBLIC_DEPS objscan::core
   PRIVATE_DEPS PkgConfig::SPNG JPEG::JPEG PkgConfig::LIBZIP nlohmann_json::nlohmann_json)
+
+# .oni recordings and OpenNI2 cameras (oni_stream.h) through libopenni2 where
+# it is found; without it those entry points say so (oni_stream_none.cpp).
+pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
+if(OPENNI2_FOUND)
+  target_sources(objscan_io PRIVATE oni_stream.cpp oni_reader.cpp)
+  target_link_libraries(objscan_io PRIVATE PkgConfig::OPENNI2)
+else()
+  message(STATUS "OpenNI2 (libopenni2-dev) not found: objscan reads no .oni files and records from no camera")
+  target_sources(objscan_io PRIVATE oni_stream_none.cpp oni_reader.cpp)
+endif()

@@ -18,7 +18,15 @@ namespace {
 
 constexpr const char* kLayouts =
     "expected a scan: a Redwood zip or folder (rgb/, depth/), a TUM RGB-D folder (rgb.txt, depth.txt), "
-    "a 7-Scenes/3DMatch folder (frame-XXXXXX.depth.png) or an Open3D folder (image/ or color/, depth/)";
+    "a 7-Scenes/3DMatch folder (frame-XXXXXX.depth.png), an Open3D folder (image/ or color/, depth/) or an "
+    "OpenNI2 .oni recording";
+
+// What a scan file is, by its first bytes (zip, OpenNI's "NI10").
+SourceFormat file_format(const fs::path& file) {
+  if (detail::is_zip_file(file)) return SourceFormat::kRedwood;
+  if (detail::looks_like_oni(file)) return SourceFormat::kOni;
+  return SourceFormat::kAuto;
+}
 
 detail::Sequence read_folder(const fs::path& folder, const SourceOptions& options) {
   using namespace detail;
@@ -27,6 +35,8 @@ detail::Sequence read_folder(const fs::path& folder, const SourceOptions& option
     case SourceFormat::kTum: return read_tum(folder, options);
     case SourceFormat::kSevenScenes: return read_seven_scenes(folder, options);
     case SourceFormat::kOpen3d: return read_open3d(folder, options);
+    case SourceFormat::kOni:
+      throw_for_file(folder.string(), "is a folder; an .oni recording is a file");
     case SourceFormat::kAuto: break;
   }
   // TUM first: its rgb/ and depth/ folders would look like Redwood's.
@@ -61,7 +71,8 @@ SourceFormat parse_source_format(std::string_view name) {
   if (name == "tum") return SourceFormat::kTum;
   if (name == "7scenes") return SourceFormat::kSevenScenes;
   if (name == "open3d") return SourceFormat::kOpen3d;
-  throw InvalidArgument(fmt::format("unknown scan format \"{}\" (auto, redwood, tum, 7scenes, open3d)", name));
+  if (name == "oni") return SourceFormat::kOni;
+  throw InvalidArgument(fmt::format("unknown scan format \"{}\" (auto, redwood, tum, 7scenes, open3d, oni)", name));
 }
 
 std::string FrameSelection::describe() const {
@@ -106,6 +117,10 @@ std::unique_ptr<FrameSource> open_frame_source(const fs::path& path, const Sourc
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw_for_file<IoError>(path.string(), "no such file or folder");
+  // OpenNI2 plays .oni recordings itself: a source of its own, not a list of files.
+  if (!fs::is_directory(st) &&
+      (options.format == SourceFormat::kAuto ? file_format(path) : options.format) == SourceFormat::kOni)
+    return detail::open_oni(path, options);
   detail::Sequence seq = fs::is_directory(st) ? read_folder(path, options) : read_scan_file(path, options);
   // Before finish_sequence, so that even the size probe reads a selected frame.
   detail::select_frames(seq, options.frames);

@@ -19,6 +19,10 @@
 //             files numbered by their name; an optional intrinsic JSON
 //             (*intrinsic*.json or camera*.json, Open3D's format) and
 //             trajectory.log (ground truth, pose k = k-th frame).
+//   oni       an OpenNI2 recording (.oni, "NI10" signature: NiViewer,
+//             OpenNI2's Recorder), played back by OpenNI2 itself (a build
+//             with libopenni2); depth in mm, device timestamps, frames
+//             numbered from 1, intrinsics from the recorded field of view.
 //
 // Intrinsics: SourceOptions::camera, else SourceOptions::intrinsics_file,
 // else the layout's file, else its default. The image size comes from the
@@ -48,8 +52,8 @@ enum class FrameStatus {
 };
 std::string_view to_string(FrameStatus status);
 
-enum class SourceFormat { kAuto, kRedwood, kTum, kSevenScenes, kOpen3d };
-// "auto", "redwood", "tum", "7scenes", "open3d"; InvalidArgument otherwise.
+enum class SourceFormat { kAuto, kRedwood, kTum, kSevenScenes, kOpen3d, kOni };
+// "auto", "redwood", "tum", "7scenes", "open3d", "oni"; InvalidArgument otherwise.
 SourceFormat parse_source_format(std::string_view name);
 
 // Which of a scan's frames a source visits (--stride, --first, --last): the
@@ -90,7 +94,7 @@ class FrameSource {
  public:
   virtual ~FrameSource() = default;
 
-  // "redwood-zip", "redwood-folder", "tum", "7scenes", "open3d".
+  // "redwood-zip", "redwood-folder", "tum", "7scenes", "open3d", "oni".
   virtual std::string_view format_name() const = 0;
   // The path the source was opened from.
   virtual const std::filesystem::path& path() const = 0;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,8 +21,13 @@ Sequence read_tum(const std::filesystem::path& folder, const SourceOptions& opti
 Sequence read_seven_scenes(const std::filesystem::path& folder, const SourceOptions& options);
 Sequence read_open3d(const std::filesystem::path& folder, const SourceOptions& options);
 
+// A .oni recording through OpenNI2's file playback (oni_reader.cpp; IoError
+// saying so in a build without OpenNI2). options.frames applies as it reads.
+std::unique_ptr<FrameSource> open_oni(const std::filesystem::path& file, const SourceOptions& options);
+
 // What a path looks like (cheap checks on names only).
 bool is_zip_file(const std::filesystem::path& path);  // by the "PK" signature
+bool looks_like_oni(const std::filesystem::path& file);  // by OpenNI's "NI10" file signature
 bool looks_like_tum(const std::filesystem::path& folder);
 bool looks_like_seven_scenes(const std::filesystem::path& folder);
 bool looks_like_redwood_folder(const std::filesystem::path& folder);

@@ -9,8 +9,13 @@
 //   dir/00033.intrinsic.json  intrinsics when not the PrimeSense default
 //                             (Open3D PinholeCameraIntrinsic JSON),
 //   dir/00033.gt.log          ground-truth world_from_camera per frame, Redwood
-//                             .log format, pose id = frame number.
-// RedwoodWriter writes both; the Redwood reader reads both when present.
+//                             .log format, pose id = frame number,
+//   dir/00033.recording.json  what `objscan record` knew of the recording
+//                             (capture/sidecar.h); the reader takes its
+//                             "color_registered" (false: raw colour of a
+//                             second camera, e.g. a replayed Kinect v1 scan).
+// RedwoodWriter writes the first two; the Redwood reader reads all three
+// when present.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +39,7 @@ std::string redwood_name(std::int64_t frame, std::int64_t timestamp_us, std::str
 
 inline constexpr std::string_view kRedwoodIntrinsicsSuffix = ".intrinsic.json";
 inline constexpr std::string_view kRedwoodGroundTruthSuffix = ".gt.log";
+inline constexpr std::string_view kRedwoodRecordingSuffix = ".recording.json";
 
 // The sidecar of a scan: the scan's path without ".zip" (or a trailing
 // slash) plus suffix.

@@ -1,6 +1,9 @@
 // Redwood object scans, as a zip (read in place) or a folder (redwood_format.h).
 #include <map>
 
+#include <nlohmann/json.hpp>
+
+#include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
 #include "objscan/io/intrinsics_io.h"
 #include "objscan/io/readers.h"
@@ -75,6 +78,20 @@ void attach_ground_truth(Sequence& seq, const fs::path& gt_path) {
   seq.has_ground_truth = true;
 }
 
+// A recording's sidecar says whether its colour is registered to depth.
+void read_recording_sidecar(Sequence& seq, const fs::path& file) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw_for_file(file.string(), "recording sidecar is not JSON: {}", e.what());
+  }
+  const auto it = j.find("color_registered");
+  if (it == j.end()) return;
+  if (!it->is_boolean()) throw_for_file(file.string(), "\"color_registered\" must be true or false");
+  seq.color_registered = it->get<bool>();
+}
+
 // Reads the sidecars next to the scan, if present.
 void read_sidecars(Sequence& seq, bool load_ground_truth) {
   const fs::path intrinsics = redwood_sidecar(seq.path, kRedwoodIntrinsicsSuffix);
@@ -86,6 +103,8 @@ void read_sidecars(Sequence& seq, bool load_ground_truth) {
   }
   const fs::path gt = redwood_sidecar(seq.path, kRedwoodGroundTruthSuffix);
   if (load_ground_truth && fs::is_regular_file(gt)) attach_ground_truth(seq, gt);
+  const fs::path recording = redwood_sidecar(seq.path, kRedwoodRecordingSuffix);
+  if (fs::is_regular_file(recording)) read_recording_sidecar(seq, recording);
 }
 
 }  // namespace

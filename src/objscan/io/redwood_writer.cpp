@@ -38,6 +38,43 @@ void add_entry(zip_t* z, const fs::path& file, const std::string& entry, const f
 
 }  // namespace
 
+void write_redwood_zip(const fs::path& zip_path, const fs::path& folder, std::span<const std::string> names) {
+  const fs::path tmp = zip_path.string() + ".tmp." + std::to_string(::getpid());
+  int code = 0;
+  zip_t* z = zip_open(tmp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &code);
+  if (!z) throw_for_file<IoError>(tmp.string(), "cannot create zip (libzip error {})", code);
+  try {
+    // The folders get the fixed time too (libzip stamps them with "now"),
+    // so the same frames give the same bytes.
+    for (const char* dir : {"rgb", "depth"}) {
+      const zip_int64_t d = zip_dir_add(z, dir, ZIP_FL_ENC_UTF_8);
+      if (d < 0 || zip_file_set_mtime(z, static_cast<zip_uint64_t>(d), kEntryTime, 0) != 0)
+        throw_for_file<IoError>(zip_path.string(), "cannot add folder {}: {}", dir, zip_strerror(z));
+    }
+    for (const std::string& base : names) {
+      add_entry(z, folder / "rgb" / (base + ".jpg"), "rgb/" + base + ".jpg", zip_path);
+      add_entry(z, folder / "depth" / (base + ".png"), "depth/" + base + ".png", zip_path);
+    }
+  } catch (...) {
+    zip_discard(z);
+    throw;
+  }
+  if (zip_close(z) != 0) {
+    const std::string why = zip_strerror(z);
+    zip_discard(z);
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw_for_file<IoError>(zip_path.string(), "cannot write zip: {}", why);
+  }
+  std::error_code ec;
+  fs::rename(tmp, zip_path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    throw_for_file<IoError>(zip_path.string(), "cannot rename the zip into place: {}", why);
+  }
+}
+
 void RedwoodWriterOptions::check() const {
   require(jpeg_quality >= 1 && jpeg_quality <= 100, "JPEG quality {} is outside [1, 100]", jpeg_quality);
   require(png_compression_level >= 0 && png_compression_level <= 9,
@@ -112,46 +149,11 @@ void RedwoodWriter::write_sidecars() {
     write_open3d_intrinsics(redwood_sidecar(path_, kRedwoodIntrinsicsSuffix), camera_);
 }
 
-void RedwoodWriter::write_zip() {
-  const fs::path tmp = path_.string() + ".tmp." + std::to_string(::getpid());
-  int code = 0;
-  zip_t* z = zip_open(tmp.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &code);
-  if (!z) throw_for_file<IoError>(tmp.string(), "cannot create zip (libzip error {})", code);
-  try {
-    // The folders get the fixed time too (libzip stamps them with "now"),
-    // so the same frames give the same bytes.
-    for (const char* dir : {"rgb", "depth"}) {
-      const zip_int64_t d = zip_dir_add(z, dir, ZIP_FL_ENC_UTF_8);
-      if (d < 0 || zip_file_set_mtime(z, static_cast<zip_uint64_t>(d), kEntryTime, 0) != 0)
-        throw_for_file<IoError>(path_.string(), "cannot add folder {}: {}", dir, zip_strerror(z));
-    }
-    for (const std::string& base : names_) {
-      add_entry(z, staging_ / "rgb" / (base + ".jpg"), "rgb/" + base + ".jpg", path_);
-      add_entry(z, staging_ / "depth" / (base + ".png"), "depth/" + base + ".png", path_);
-    }
-  } catch (...) {
-    zip_discard(z);
-    throw;
-  }
-  if (zip_close(z) != 0) {
-    const std::string why = zip_strerror(z);
-    zip_discard(z);
-    throw_for_file<IoError>(path_.string(), "cannot write zip: {}", why);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path_, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    throw_for_file<IoError>(path_.string(), "cannot rename the zip into place: {}", why);
-  }
-}
-
 void RedwoodWriter::close() {
   require(!closed_, "Redwood scan {}: close() called twice", path_.string());
   require(!names_.empty(), "Redwood scan {}: no frames were added", path_.string());
   write_sidecars();
-  write_zip();
+  write_redwood_zip(path_, staging_, names_);
   closed_ = true;
   remove_staging();
 }

@@ -19,6 +19,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "objscan/core/camera.h"
 #include "objscan/core/frame.h"
@@ -34,6 +37,16 @@ struct RedwoodWriterOptions {
   // Throws InvalidArgument on values outside their ranges.
   void check() const;
 };
+
+// Builds the Redwood zip `zip_path` from frames whose files lie in a folder
+// of the same layout: for each name "<frame>-<timestamp_us>" of `names`,
+// folder/rgb/<name>.jpg and folder/depth/<name>.png. Entries are stored
+// (JPEG and PNG are compressed already) with a fixed time, so the same files
+// give the same bytes. Written under a temporary name and renamed into place:
+// throws IoError on failure, and then nothing is left under zip_path.
+// (RedwoodWriter::close and the recorder of `objscan record` both use it.)
+void write_redwood_zip(const std::filesystem::path& zip_path, const std::filesystem::path& folder,
+                       std::span<const std::string> names);
 
 class RedwoodWriter {
  public:
@@ -62,7 +75,6 @@ class RedwoodWriter {
  private:
   void write_part(const std::string& name, const Bytes& bytes);
   void write_sidecars();
-  void write_zip();
   void remove_staging() noexcept;
 
   std::filesystem::path path_;

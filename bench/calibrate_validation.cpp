@@ -116,7 +116,7 @@ void dump_row(const Options& o, std::int64_t frame, int guess, const char* label
 }
 
 // Labels and validates the estimates of one scan with ground truth.
-Counts calibrate_with_truth(io::FrameSource& src, const Options& o, double frame_rate_hz) {
+Counts calibrate_with_truth(io::FrameSource& src, const Options& o) {
   const tracking::TrackerOptions& t = o.tracker;
   const PinholeCamera camera = src.camera();
   const PinholeCamera model_camera = camera.scaled(t.model_scale);
@@ -143,8 +143,7 @@ Counts calibrate_with_truth(io::FrameSource& src, const Options& o, double frame
     if (world_from_ref) {
       ++c.frames;
       const Pose truth = world_from_ref->inverse() * world_from_cur;
-      const double dt =
-          frame_rate_hz > 0 ? double(frame.index - ref_index) / frame_rate_hz : frame.timestamp_s - ref_time;
+      const double dt = tracking::seconds_between(t, ref_index, ref_time, frame.index, frame.timestamp_s);
       const odometry::ModelMaps maps{&model.vertex_in_camera, &model.normal_in_camera, model_camera};
       std::mt19937_64 rng(o.seed * 1000003u + static_cast<std::uint64_t>(frame.index));
       std::optional<odometry::OdometryResult> natural_ok;  // the tracker would accept and remember it
@@ -281,8 +280,7 @@ int run(int argc, char** argv) {
     const bool has_truth = !track && src->next(first) == io::FrameStatus::kOk && first.world_from_camera_gt.has_value();
     src->reset();
     const std::string times = pipeline::set_frame_times(so_opts.tracker, *src, 30.0);
-    const Counts c = has_truth ? calibrate_with_truth(*src, so_opts, so_opts.tracker.frame_rate_hz)
-                               : track_without_truth(*src, so_opts);
+    const Counts c = has_truth ? calibrate_with_truth(*src, so_opts) : track_without_truth(*src, so_opts);
     total.add(c);
     const std::string worst =
         c.wrong_accepted ? fmt::format("worst {:.1f} cm / {:.1f} deg", c.worst_accepted_cm, c.worst_accepted_deg) : "";

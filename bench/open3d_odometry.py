@@ -61,21 +61,29 @@ def load_frames(folder, n):
             for stem, depth, color in read_frames(folder, n)]
 
 
+def synth_zip_frames(scan):
+    """The frames (as load_frames gives them) and K of an `objscan synth` zip, extracted
+    beside it (scan.zip -> scan/; the camera from scan.synth.json)."""
+    folder = scan[: -len(".zip")]
+    with zipfile.ZipFile(scan) as z:
+        z.extractall(folder)
+    frames = []
+    for depth_path in sorted(glob.glob(os.path.join(folder, "depth", "*.png"))):
+        stem = os.path.basename(depth_path)[: -len(".png")]
+        depth = np.asarray(o3d.io.read_image(depth_path)).astype(np.uint16)  # mm, 0 = none
+        color = np.asarray(o3d.io.read_image(os.path.join(folder, "rgb", stem + ".jpg")))
+        frames.append((int(stem.split("-")[0]), depth, color))
+    cam = json.load(open(folder + ".synth.json"))["camera"]
+    k = np.array([[cam["fx"], 0, cam["cx"]], [0, cam["fy"], cam["cy"]], [0, 0, 1]])
+    return frames, k
+
+
 def synth_scan(objscan, n, folder):
     """Renders a synthetic scan (objscan synth's defaults, n frames) into folder; returns
     (the zip, its ground truth .log, the frames as load_frames gives them, K)."""
     scan = os.path.join(folder, "synth.zip")
     subprocess.run([objscan, "synth", "--frames", str(n), "-o", scan], check=True, capture_output=True)
-    with zipfile.ZipFile(scan) as z:
-        z.extractall(os.path.join(folder, "synth"))
-    frames = []
-    for depth_path in sorted(glob.glob(os.path.join(folder, "synth", "depth", "*.png"))):
-        stem = os.path.basename(depth_path)[: -len(".png")]
-        depth = np.asarray(o3d.io.read_image(depth_path)).astype(np.uint16)  # mm, 0 = none
-        color = np.asarray(o3d.io.read_image(os.path.join(folder, "synth", "rgb", stem + ".jpg")))
-        frames.append((int(stem.split("-")[0]), depth, color))
-    cam = json.load(open(os.path.join(folder, "synth.synth.json")))["camera"]
-    k = np.array([[cam["fx"], 0, cam["cx"]], [0, cam["fy"], cam["cy"]], [0, 0, 1]])
+    frames, k = synth_zip_frames(scan)
     return scan, os.path.join(folder, "synth.gt.log"), frames, k
 
 

@@ -40,7 +40,6 @@ import shutil
 import subprocess
 import sys
 import time
-import zipfile
 
 os.environ.setdefault("OMP_NUM_THREADS", "2")
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
@@ -82,30 +81,15 @@ def read_png(path):
 
 
 def redwood_frames(scan):
-    folder = scan[: -len(".zip")]
-    if not os.path.isdir(folder):
-        with zipfile.ZipFile(scan) as z:
-            z.extractall(folder)
-    cam = json.load(open(scan[: -len(".zip")] + ".synth.json"))["camera"]
-    out = []
-    for d in sorted(glob.glob(os.path.join(folder, "depth", "*.png"))):
-        stem = os.path.basename(d)[: -len(".png")]
-        out.append((int(stem.split("-")[0]), read_png(d).astype(np.uint16),
-                    read_png(os.path.join(folder, "rgb", stem + ".jpg"))))
-    k = np.array([[cam["fx"], 0, cam["cx"]], [0, cam["fy"], cam["cy"]], [0, 0, 1]])
-    return out, k, 1000.0
+    import open3d_odometry as peer
+    frames, k = peer.synth_zip_frames(scan)
+    return frames, k, 1000.0
 
 
 def seven_scenes_frames(folder):
-    out = []
-    for d in sorted(glob.glob(os.path.join(folder, "**", "frame-*.depth.png"), recursive=True)):
-        stem = d[: -len(".depth.png")]
-        depth = read_png(d).astype(np.uint16)
-        depth[depth == 65535] = 0
-        color = glob.glob(stem + ".color.*")[0]  # .jpg (7-Scenes) or .png (3DMatch)
-        out.append((int(os.path.basename(stem)[len("frame-"):]), depth, read_png(color)))
+    import open3d_odometry as peer
     k = np.loadtxt(glob.glob(os.path.join(folder, "**", "camera-intrinsics.txt"), recursive=True)[0])
-    return out, k, 1000.0
+    return peer.load_frames(folder, None), k, 1000.0
 
 
 def open3d_layout_frames(folder, intrinsic_json):

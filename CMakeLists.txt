@@ -32,9 +32,24 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 # libzip via pkg-config: Debian's libzip-config.cmake requires the zipcmp tools.
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# The recordings' compressions (io: .klg and .sens zlib, ROS bag bz2 and lz4 chunks).
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+# The Python module links the layer libraries into a shared object: they are
+# compiled position-independent (ObjscanTargets.cmake adds
+# -fno-semantic-interposition, so -fPIC code inlines as the default -fPIE does).
+option(OBJSCAN_PYTHON_MODULE "Build the Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)" ON)
+if(OBJSCAN_PYTHON_MODULE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_subdirectory(src/objscan)
 add_subdirectory(apps/objscan)
+if(OBJSCAN_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 
 if(OBJSCAN_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -2,6 +2,10 @@
 
 function(objscan_target_options target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # -fPIC (for the Python module) without giving up inlining of exported functions.
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   if(OBJSCAN_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

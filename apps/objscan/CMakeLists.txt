@@ -9,6 +9,7 @@ target_include_directories(objscan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_C
 target_link_libraries(objscan PRIVATE
   objscan::core objscan::io objscan::synth objscan::eval objscan::tsdf objscan::pipeline objscan::hifi objscan::dataset
   objscan::capture
+  objscan::commands
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 objscan_target_options(objscan)
 

@@ -1,5 +1,6 @@
 // --stride, --first, --last: the options of every subcommand that reads a
 // scan's frames (subcommands.h); io::open_frame_source applies them.
+#include "objscan/commands/scan.h"
 #include "subcommands.h"
 
 namespace objscan::cli {
@@ -13,11 +14,13 @@ io::FrameSelection FrameSelectionArgs::selection() const {
 }
 
 void add_frame_selection(CLI::App& sub, FrameSelectionArgs& a) {
-  sub.add_option("--stride", a.stride,
-                 "read every K-th frame of those selected, starting with the first (frames keep their own numbers)")
-      ->capture_default_str();
-  a.first_option = sub.add_option("--first", a.first, "first frame to read: the scan's own frame number, inclusive");
-  a.last_option = sub.add_option("--last", a.last, "last frame to read: the scan's own frame number, inclusive");
+  // The help of commands::ScanSettings' rows (the Python module's open_scan options).
+  const auto help = [](std::string_view name) {
+    return std::string(commands::find_option(commands::ScanSettings::options(), name)->help);
+  };
+  sub.add_option("--stride", a.stride, help("stride"))->capture_default_str();
+  a.first_option = sub.add_option("--first", a.first, help("first"));
+  a.last_option = sub.add_option("--last", a.last, help("last"));
 }
 
 }  // namespace objscan::cli

@@ -5,11 +5,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "objscan/commands/scan.h"
 #include "objscan/core/error.h"
 #include "objscan/core/progress.h"
 #include "objscan/io/frame_source.h"
 #include "objscan/io/scan_summary.h"
-#include "objscan/pipeline/report.h"
 #include "subcommands.h"
 
 namespace objscan::cli {
@@ -31,35 +31,11 @@ struct InfoArgs {
   CLI::Option* depth_scale_opt = nullptr;
 };
 
-PinholeCamera parse_camera(const std::string& text) {
-  PinholeCamera c;
-  double v[4];
-  std::size_t pos = 0;
-  for (int i = 0; i < 4; ++i) {
-    const std::size_t comma = text.find(',', pos);
-    const std::string field = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    std::size_t used = 0;
-    try {
-      v[i] = std::stod(field, &used);
-    } catch (const std::exception&) {
-      used = std::string::npos;
-    }
-    require(used == field.size() && !field.empty() && (i == 3) == (comma == std::string::npos),
-            "--camera \"{}\": expected four numbers fx,fy,cx,cy", text);
-    pos = comma + 1;
-  }
-  c.fx = v[0];
-  c.fy = v[1];
-  c.cx = v[2];
-  c.cy = v[3];
-  return c;
-}
-
 io::SourceOptions source_options(const InfoArgs& a) {
   io::SourceOptions o;
   o.format = io::parse_source_format(a.format);
   if (!a.intrinsics.empty()) o.intrinsics_file = a.intrinsics;
-  if (!a.camera.empty()) o.camera = parse_camera(a.camera);
+  if (!a.camera.empty()) o.camera = commands::parse_camera(a.camera);
   if (a.fx_opt->count() > 0) {
     require(!o.camera, "give either --camera or --fx/--fy/--cx/--cy");
     o.camera = PinholeCamera{a.fx, a.fy, a.cx, a.cy, 640, 480};
@@ -79,30 +55,6 @@ std::string list_numbers(const std::vector<std::int64_t>& v, std::size_t total) 
 std::string missing_text(const io::ScanSummary& s) {
   if (!s.missing_counted) return fmt::format("missing frames not counted (stride {})", s.selection.stride);
   return s.missing_count == 0 ? "none missing" : "missing: " + list_numbers(s.missing, s.missing_count);
-}
-
-nlohmann::json to_json(const io::ScanSummary& s) {
-  const PinholeCamera& c = s.camera;
-  nlohmann::json j;
-  j["path"] = s.path;
-  j["format"] = s.format;
-  j["frames"] = {{"listed", s.frames_listed ? nlohmann::json(*s.frames_listed) : nlohmann::json()},
-                 {"read", s.frames_read}, {"ok", s.frames_ok}, {"bad", s.frames_bad},
-                 {"bad_messages", s.bad_messages}, {"first_index", s.first_index},
-                 {"last_index", s.last_index},
-                 {"missing_count", s.missing_counted ? nlohmann::json(s.missing_count) : nlohmann::json()},
-                 {"missing", s.missing}, {"selection", pipeline::frame_selection_json(s.selection)}};
-  j["camera"] = {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy},
-                 {"cx", c.cx}, {"cy", c.cy}, {"origin", s.camera_origin}};
-  j["depth_scale_per_m"] = s.depth_scale_per_m;
-  j["timestamps"] = {{"present", s.has_timestamps}, {"first_s", s.first_timestamp_s},
-                     {"last_s", s.last_timestamp_s}, {"duration_s", s.duration_s}, {"rate_hz", s.rate_hz},
-                     {"out_of_order_count", s.out_of_order_count}, {"out_of_order", s.out_of_order}};
-  j["depth"] = {{"valid_fraction", s.depth.valid_fraction}, {"min_m", s.depth.min_m},
-                {"max_m", s.depth.max_m}, {"p01_m", s.depth.p01_m}, {"p50_m", s.depth.p50_m},
-                {"p99_m", s.depth.p99_m}};
-  j["frames_with_ground_truth"] = s.frames_with_ground_truth;
-  return j;
 }
 
 void print_text(const io::ScanSummary& s) {
@@ -137,7 +89,7 @@ void run(const InfoArgs& a) {
   Progress progress("frames", source->frame_count());
   const io::ScanSummary s = io::summarize_scan(*source, options, &progress);
   if (a.json)
-    fmt::print("{}\n", to_json(s).dump(2));
+    fmt::print("{}\n", commands::scan_summary_json(s).dump(2));
   else
     print_text(s);
 }
@@ -146,10 +98,12 @@ void run(const InfoArgs& a) {
 
 void add_info(CLI::App& sub) {
   auto a = std::make_shared<InfoArgs>();
-  sub.add_option("scan", a->scan, "scan: Redwood .zip or folder, TUM, 7-Scenes/3DMatch or Open3D folder")
+  sub.add_option("scan", a->scan,
+                 "scan: Redwood .zip or folder, TUM, 7-Scenes/3DMatch or Open3D folder, .bag, .klg, .sens")
       ->required();
   sub.add_flag("--json", a->json, "print JSON instead of text");
-  sub.add_option("--format", a->format, "layout: auto, redwood, tum, 7scenes, open3d, oni")->capture_default_str();
+  sub.add_option("--format", a->format, "layout: auto, redwood, tum, 7scenes, open3d, bag, klg, sens, oni")
+      ->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K text)");
   sub.add_option("--camera", a->camera, "intrinsics as fx,fy,cx,cy");
   a->fx_opt = sub.add_option("--fx", a->fx, "focal length x (with --fy --cx --cy)");

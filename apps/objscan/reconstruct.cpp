@@ -4,7 +4,7 @@
 // report. Exit 0 when tracking held; 3 when the scan was lost (one line
 // saying at which frame and why; no mesh.ply is written, mesh.partial.ply
 // holds what was fused before).
-#include "objscan/pipeline/reconstruct.h"
+#include "objscan/commands/reconstruct.h"
 
 #include <chrono>
 #include <cstdio>
@@ -16,9 +16,10 @@
 
 #include "objscan/core/progress.h"
 #include "objscan/io/frame_source.h"
+#include "objscan/pipeline/reconstruct.h"
+#include "option_table_cli.h"
 #include "reconstruct_hifi.h"
 #include "subcommands.h"
-#include "version.h"
 
 namespace objscan::cli {
 
@@ -51,76 +52,13 @@ class JsonProgress {
 struct ReconstructArgs {
   std::string scan;
   std::string output;
-  std::string method = "hybrid";
   std::string format = "auto";
   std::string intrinsics;
-  std::string color_camera = "auto";
-  double voxel_m = tsdf::TsdfOptions{}.voxel_size_m;
-  double trunc_m = tracking::default_model_options().sdf_trunc_m;
-  double depth_max_m = 3.0;
-  double lambda_rgbd = odometry::OdometryOptions{}.lambda_rgbd;
-  double model_scale = tracking::TrackerOptions{}.model_scale;
-  double fps = 0.0;  // frames per second of a scan without timestamps (0: assume tracking::kAssumedFrameRateHz)
-  double recovery_s = tracking::TrackerOptions{}.recovery_s;
-  bool no_relocalise = false;
-  std::size_t max_frames = 0;
-  int threads = 0;
   bool json = false;
   bool json_progress = false;  // one JSON line per progress update on stdout (objscan record's jobs read them)
-  bool no_prefetch = false;
-  bool no_mesh = false;
-  bool anchor_gt = false;
   FrameSelectionArgs frames;
-  // --pipeline hifi (hifi/reconstruct.h)
-  std::string pipeline = "fast";
-  int fragment_frames = hifi::FragmentOptions{}.frames_per_fragment;
-  int keyframe_interval = hifi::FragmentOptions{}.keyframe_interval;
-  double scene_voxel_m = scene::SceneRegistrationOptions{}.voxel_size;
-  double loop_min_overlap = scene::SceneRegistrationOptions{}.min_information_ratio;
-  std::string global_method = "ransac";
-  std::uint64_t seed = 0;
-  bool no_resume = false;
+  commands::ReconstructSettings settings;  // every other option (commands/reconstruct.h)
 };
-
-pipeline::ReconstructOptions make_options(const ReconstructArgs& a, bool color_registered) {
-  pipeline::ReconstructOptions o;
-  tracking::TrackerOptions& t = o.tracker;
-  t.odometry.method = odometry::parse_method(a.method);
-  t.odometry.lambda_rgbd = a.lambda_rgbd;
-  t.preprocess.color_registration = tracking::color_registration_for(a.color_camera, color_registered);
-  t.tsdf.voxel_size_m = a.voxel_m;
-  t.tsdf.sdf_trunc_m = a.trunc_m;
-  t.model_scale = a.model_scale;
-  t.frame_rate_hz = a.fps;
-  t.recovery_s = a.recovery_s;
-  t.relocalise = !a.no_relocalise;
-  t.tsdf.depth_max_m = t.preprocess.depth_max_m = t.odometry.depth_max_m = a.depth_max_m;
-  o.max_frames = a.max_frames;
-  o.threads = a.threads;
-  o.prefetch = !a.no_prefetch;
-  o.write_mesh = !a.no_mesh;
-  o.anchor_to_ground_truth = a.anchor_gt;
-  o.version = kVersion;
-  return o;
-}
-
-hifi::HifiOptions make_hifi_options(const ReconstructArgs& a, bool color_registered) {
-  const pipeline::ReconstructOptions f = make_options(a, color_registered);
-  hifi::HifiOptions o;
-  o.tracker = f.tracker;
-  o.max_frames = f.max_frames;
-  o.threads = f.threads;
-  o.write_mesh = f.write_mesh;
-  o.version = f.version;
-  o.fragment.frames_per_fragment = a.fragment_frames;
-  o.fragment.keyframe_interval = a.keyframe_interval;
-  o.scene.voxel_size = a.scene_voxel_m;
-  o.scene.min_information_ratio = a.loop_min_overlap;
-  o.scene.global_method = scene::parse_global_method(a.global_method);
-  o.scene.seed = a.seed;
-  o.resume = !a.no_resume;
-  return o;
-}
 
 void print_summary(const pipeline::ReconstructResult& r, const std::string& outdir) {
   const pipeline::StageMedians& m = r.medians;
@@ -151,18 +89,15 @@ void run(const ReconstructArgs& a) {
   so.compute_intensity = false;
   so.frames = a.frames.selection();
   // Bad options are reported before the scan is read.
-  if (a.pipeline == "hifi")
-    make_hifi_options(a, true).check();
-  else
-    make_options(a, true).check();
+  a.settings.check();
   const auto src = io::open_frame_source(a.scan, so);
-  if (a.pipeline == "hifi") {
-    if (auto lost = run_hifi(*src, a.output, make_hifi_options(a, src->color_registered()), a.json))
+  if (a.settings.pipeline == "hifi") {
+    if (auto lost = run_hifi(*src, a.output, a.settings.hifi_options(src.get()), a.json))
       throw ExitWith{kExitLost, *lost};
     return;
   }
-  const pipeline::ReconstructOptions options = make_options(a, src->color_registered());
-  const auto total = a.max_frames ? std::optional<std::size_t>(a.max_frames) : src->frame_count();
+  const pipeline::ReconstructOptions options = a.settings.fast_options(src.get());
+  const auto total = options.max_frames ? std::optional<std::size_t>(options.max_frames) : src->frame_count();
   Progress progress("frames", total);
   if (a.json_progress) progress.set_enabled(false);
   JsonProgress json_progress(a.json_progress, total);
@@ -187,61 +122,18 @@ void run(const ReconstructArgs& a) {
 
 void add_reconstruct(CLI::App& sub) {
   auto a = std::make_shared<ReconstructArgs>();
-  sub.add_option("scan", a->scan, "the scan (Redwood zip or folder, TUM, 7-Scenes, Open3D layout, .oni)")->required();
+  sub.add_option("scan", a->scan, "the scan (Redwood zip or folder, TUM, 7-Scenes, Open3D layout, .bag, .klg, .sens)")
+      ->required();
   sub.add_option("-o,--output", a->output, "output folder: mesh.ply, trajectory.txt/.log, report.json")->required();
-  sub.add_option("--odometry", a->method, "objective: hybrid (eq. 1), icp, rgbd")->capture_default_str();
-  sub.add_option("--lambda", a->lambda_rgbd, "weight of the photometric term in eq. (1), on unitless (scale-normalised) residuals")
-      ->capture_default_str();
-  sub.add_option("--voxel", a->voxel_m, "voxel size, metres")->capture_default_str();
-  sub.add_option("--trunc", a->trunc_m, "TSDF truncation distance, metres")->capture_default_str();
-  sub.add_option("--model-scale", a->model_scale, "raycast model resolution / frame resolution (ICP's model)")
-      ->capture_default_str();
-  sub.add_option("--depth-max", a->depth_max_m, "ignore depth beyond this, metres")->capture_default_str();
-  sub.add_option("--fps", a->fps,
-                 "frame rate of a scan without timestamps, frames per second (0: assume 5, the slowest common "
-                 "recorder, so that motion limits never reject a hand's motion between two frames)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  sub.add_option("--recovery", a->recovery_s,
-                 "seconds of failed frames (odometry from the last good pose, then relocalisation against the model) "
-                 "before the scan is reported lost")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  sub.add_flag("--no-relocalise", a->no_relocalise,
-               "recover only by odometry from the last good pose (no global search against the model)");
-  sub.add_option("--max-frames", a->max_frames, "stop after this many frames (0 = all)")->capture_default_str();
+  add_table_options(sub, a->settings, commands::ReconstructSettings::options());
   add_frame_selection(sub, a->frames);
-  sub.add_option("--threads", a->threads, "worker threads (0 = all cores)")->capture_default_str();
-  sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d, oni")->capture_default_str();
+  sub.add_option("--format", a->format, "scan layout: auto, redwood, tum, 7scenes, open3d, bag, klg, sens, oni")
+      ->capture_default_str();
   sub.add_option("--intrinsics", a->intrinsics, "intrinsics file (Open3D JSON or 3x3 K), overriding the scan's");
-  sub.add_option("--color-camera", a->color_camera, std::string(kColorCameraHelp))->capture_default_str();
   sub.add_flag("--json", a->json, "print report.json instead of the summary");
   sub.add_flag("--json-progress", a->json_progress,
                "print progress as JSON lines on stdout ({\"progress\": {\"done\", \"total\", \"status\"}}) "
                "instead of the terminal's progress bar");
-  sub.add_flag("--no-prefetch", a->no_prefetch, "decode frames on the tracking thread (no pipelined I/O)");
-  sub.add_flag("--no-mesh", a->no_mesh, "skip mesh extraction (trajectory and report only)");
-  sub.add_flag("--anchor-gt", a->anchor_gt,
-               "start at the first frame's ground-truth pose: mesh and trajectory in the ground truth's frame");
-  sub.add_option("--pipeline", a->pipeline,
-                 "fast (frame-to-model tracking, Choi 2016) or hifi (fragments, loop closure, global optimisation, "
-                 "Choi 2015)")
-      ->check(CLI::IsMember({"fast", "hifi"}))
-      ->capture_default_str();
-  sub.add_option("--fragment-frames", a->fragment_frames, "hifi: frames per fragment")->capture_default_str();
-  sub.add_option("--keyframe-interval", a->keyframe_interval, "hifi: every k-th frame of a fragment is a keyframe")
-      ->capture_default_str();
-  sub.add_option("--scene-voxel", a->scene_voxel_m, "hifi: voxel of fragment registration, metres")
-      ->capture_default_str();
-  sub.add_option("--global", a->global_method, "hifi: global registration of fragment pairs: ransac, fgr")
-      ->check(CLI::IsMember({"ransac", "fgr"}))
-      ->capture_default_str();
-  sub.add_option("--loop-min-overlap", a->loop_min_overlap,
-                 "hifi: accept a global registration of two fragments (a loop closure, or a border where tracking "
-                 "was lost) if its inliers are at least this share of the smaller fragment's points (Open3D: 0.3)")
-      ->capture_default_str();
-  sub.add_option("--seed", a->seed, "hifi: seed of RANSAC / FGR")->capture_default_str();
-  sub.add_flag("--no-resume", a->no_resume, "hifi: redo every stage (else reuse outputs that match input and options)");
   sub.callback([a] { run(*a); });
 }
 

@@ -26,12 +26,6 @@ struct ExitWith {
 
 std::span<const Subcommand> subcommands();
 
-// --color-camera of integrate and reconstruct (tracking::color_registration_for).
-inline constexpr std::string_view kColorCameraHelp =
-    "register colour to depth: auto (kinect1 for raw Kinect v1 scans such as 7-Scenes, else none), none (already "
-    "registered), kinect1 (raw Kinect v1, e.g. 7-Scenes: f 525 px, 2.5 cm baseline) or fx,fy,cx,cy,tx,ty,tz (colour "
-    "intrinsics, depth-to-colour offset m)";
-
 // --stride, --first, --last of info, integrate and reconstruct: which of the
 // scan's frames to read (io::FrameSelection; frame_selection.cpp).
 struct FrameSelectionArgs {

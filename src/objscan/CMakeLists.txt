@@ -13,4 +13,5 @@ add_subdirectory(tracking)      # -> odometry, tsdf
 add_subdirectory(pipeline)      # -> tracking, io
 add_subdirectory(hifi)          # -> pipeline, scene, tracking
 add_subdirectory(dataset)       # -> io
+add_subdirectory(commands)      # -> hifi, pipeline, eval, io (the CLI's and Python's commands)
 add_subdirectory(capture)       # -> io, synth, tracking (dataset: catalog categories, child jobs)

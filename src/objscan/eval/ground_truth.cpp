@@ -90,7 +90,8 @@ Trajectory read_pose_folder(const fs::path& folder) {
 Trajectory read_trajectory_or_scan(const fs::path& path) {
   if (!fs::exists(path)) throw_for_file<IoError>(path.string(), "no such file or folder");
   if (!fs::is_directory(path)) {
-    if (path.extension() == ".zip") return read_frame_ground_truth(path);
+    // A scan in one file (a zip, a .sens or other recording) carries its own poses.
+    if (io::is_scan_file(path)) return read_frame_ground_truth(path);
     return io::read_trajectory(path);
   }
   // A TUM sequence: groundtruth.txt at its frames' times (io's TUM reader

@@ -5,10 +5,14 @@ objscan_library(io
     png_codec.cpp jpeg_codec.cpp image_files.cpp depth.cpp intrinsics_io.cpp file_store.cpp
     sequence.cpp frame_source.cpp redwood_format.cpp redwood_reader.cpp redwood_writer.cpp
     tum_reader.cpp seven_scenes_reader.cpp open3d_reader.cpp scan_summary.cpp
+    # recordings: RealSense .bag (ROS bag 2.0), ElasticFusion .klg, ScanNet .sens
+    binary_file.cpp decompress.cpp raw_image.cpp rosbag.cpp ros_messages.cpp realsense_reader.cpp
+    klg_reader.cpp sens_reader.cpp
     # geometry files
     ply.cpp ply_header.cpp ply_write.cpp trajectory_io.cpp
   PUBLIC_DEPS objscan::core
-  PRIVATE_DEPS PkgConfig::SPNG JPEG::JPEG PkgConfig::LIBZIP nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS PkgConfig::SPNG JPEG::JPEG PkgConfig::LIBZIP nlohmann_json::nlohmann_json ZLIB::ZLIB
+    BZip2::BZip2 PkgConfig::LZ4)
 
 # .oni recordings and OpenNI2 cameras (oni_stream.h) through libopenni2 where
 # it is found; without it those entry points say so (oni_stream_none.cpp).

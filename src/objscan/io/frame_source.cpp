@@ -18,13 +18,18 @@ namespace {
 
 constexpr const char* kLayouts =
     "expected a scan: a Redwood zip or folder (rgb/, depth/), a TUM RGB-D folder (rgb.txt, depth.txt), "
-    "a 7-Scenes/3DMatch folder (frame-XXXXXX.depth.png), an Open3D folder (image/ or color/, depth/) or an "
-    "OpenNI2 .oni recording";
+    "a 7-Scenes/3DMatch folder (frame-XXXXXX.depth.png), an Open3D folder (image/ or color/, depth/), "
+    "a RealSense .bag, an ElasticFusion .klg, a ScanNet .sens or an OpenNI2 .oni recording";
 
-// What a scan file is, by its first bytes (zip, OpenNI's "NI10").
+// What a scan file is, by its first bytes (zip, ROS bag) or its extension
+// (.klg has no signature; .sens starts with a version number).
 SourceFormat file_format(const fs::path& file) {
   if (detail::is_zip_file(file)) return SourceFormat::kRedwood;
+  if (detail::is_rosbag_file(file)) return SourceFormat::kBag;
   if (detail::looks_like_oni(file)) return SourceFormat::kOni;
+  const std::string ext = file.extension().string();
+  if (ext == ".sens") return SourceFormat::kSens;
+  if (ext == ".klg") return SourceFormat::kKlg;
   return SourceFormat::kAuto;
 }
 
@@ -35,8 +40,11 @@ detail::Sequence read_folder(const fs::path& folder, const SourceOptions& option
     case SourceFormat::kTum: return read_tum(folder, options);
     case SourceFormat::kSevenScenes: return read_seven_scenes(folder, options);
     case SourceFormat::kOpen3d: return read_open3d(folder, options);
+    case SourceFormat::kBag:
+    case SourceFormat::kKlg:
+    case SourceFormat::kSens:
     case SourceFormat::kOni:
-      throw_for_file(folder.string(), "is a folder; an .oni recording is a file");
+      throw_for_file(folder.string(), "is a folder; this format is a recording file");
     case SourceFormat::kAuto: break;
   }
   // TUM first: its rgb/ and depth/ folders would look like Redwood's.
@@ -48,10 +56,27 @@ detail::Sequence read_folder(const fs::path& folder, const SourceOptions& option
 }
 
 detail::Sequence read_scan_file(const fs::path& file, const SourceOptions& options) {
-  if (options.format != SourceFormat::kAuto && options.format != SourceFormat::kRedwood)
-    throw_for_file(file.string(), "is a file; this layout is read from a folder");
-  if (!detail::is_zip_file(file)) throw_for_file(file.string(), "not a zip archive: {}", kLayouts);
-  return detail::read_redwood_zip(file, options);
+  SourceFormat format = options.format;
+  if (format == SourceFormat::kAuto) format = file_format(file);
+  switch (format) {
+    case SourceFormat::kRedwood:
+      if (!detail::is_zip_file(file)) throw_for_file(file.string(), "not a zip archive: {}", kLayouts);
+      return detail::read_redwood_zip(file, options);
+    case SourceFormat::kBag:
+      return detail::read_realsense_bag(file, options);
+    case SourceFormat::kKlg:
+      return detail::read_klg(file, options);
+    case SourceFormat::kSens:
+      return detail::read_sens(file, options);
+    case SourceFormat::kAuto:
+      throw_for_file(file.string(), "not a zip archive, nor a recording (.bag, .klg, .sens, .oni): {}", kLayouts);
+    case SourceFormat::kOni:  // a FrameSource of its own (open_frame_source)
+    case SourceFormat::kTum:
+    case SourceFormat::kSevenScenes:
+    case SourceFormat::kOpen3d:
+      break;
+  }
+  throw_for_file(file.string(), "is a file; this layout is read from a folder");
 }
 
 }  // namespace
@@ -71,8 +96,12 @@ SourceFormat parse_source_format(std::string_view name) {
   if (name == "tum") return SourceFormat::kTum;
   if (name == "7scenes") return SourceFormat::kSevenScenes;
   if (name == "open3d") return SourceFormat::kOpen3d;
+  if (name == "bag") return SourceFormat::kBag;
+  if (name == "klg") return SourceFormat::kKlg;
+  if (name == "sens") return SourceFormat::kSens;
   if (name == "oni") return SourceFormat::kOni;
-  throw InvalidArgument(fmt::format("unknown scan format \"{}\" (auto, redwood, tum, 7scenes, open3d, oni)", name));
+  throw InvalidArgument(
+      fmt::format("unknown scan format \"{}\" (auto, redwood, tum, 7scenes, open3d, bag, klg, sens, oni)", name));
 }
 
 std::string FrameSelection::describe() const {
@@ -88,6 +117,13 @@ void FrameSelection::check() const {
   require(stride >= 1, "frame stride {} must be at least 1", stride);
   require(!first || !last || *first <= *last, "first frame {} is after the last frame {}", first.value_or(0),
           last.value_or(0));
+}
+
+void FrameSource::seek(std::size_t position) {
+  reset();
+  RgbdFrame skipped;
+  for (std::size_t i = 0; i < position && next(skipped) != FrameStatus::kEnd; ++i) {
+  }
 }
 
 const FrameSelection& FrameSource::selection() const {
@@ -126,6 +162,11 @@ std::unique_ptr<FrameSource> open_frame_source(const fs::path& path, const Sourc
   detail::select_frames(seq, options.frames);
   detail::finish_sequence(seq, options);
   return std::make_unique<detail::SequenceSource>(std::move(seq), options);
+}
+
+bool is_scan_file(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && file_format(path) != SourceFormat::kAuto;
 }
 
 namespace detail {

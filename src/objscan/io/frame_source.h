@@ -23,6 +23,29 @@
 //             OpenNI2's Recorder), played back by OpenNI2 itself (a build
 //             with libopenni2); depth in mm, device timestamps, frames
 //             numbered from 1, intrinsics from the recorded field of view.
+//   bag       a RealSense recording (RealSense Viewer, librealsense's
+//             recorder): ROS bag v2 (http://wiki.ros.org/Bags/Format/2.0),
+//             chunks uncompressed, bz2 or lz4; the first Depth and Color
+//             streams (/device_0/sensor_S/Depth_0/image/data, mono16), their
+//             intrinsics (.../info/camera_info, K), depth units
+//             (/device_0/sensor_S/option/Depth Units/value, metres per unit)
+//             and extrinsics (.../tf/0); colour paired with depth by nearest
+//             record time (tum_max_difference_s). Frame numbers are the depth
+//             messages' positions; times the record times (realsense_reader.cpp).
+//   klg       ElasticFusion / Kintinuous .klg: int32 frame count, then per
+//             frame int64 timestamp (us), int32 depth size, int32 colour size,
+//             depth (zlib or raw uint16 mm), colour (JPEG or raw RGB). 640x480
+//             unless the colour JPEG says otherwise; ElasticFusion's default
+//             intrinsics 528, 528, 320, 240 (klg_reader.cpp).
+//   sens      ScanNet / BundleFusion .sens (SensorData.h, version 4): colour
+//             and depth intrinsics and extrinsics, depth shift (units per
+//             metre), per frame camera_to_world (ground truth; -inf = none),
+//             timestamps (us), JPEG / PNG / raw colour and zlib / raw depth
+//             (sens_reader.cpp).
+// Colour and depth of the recordings come from two cameras: colour of
+// another size is scaled to the depth size as it is decoded, and where the
+// two differ (intrinsics, offset) color_registered() is false and
+// color_camera() says where the colour camera is.
 //
 // Intrinsics: SourceOptions::camera, else SourceOptions::intrinsics_file,
 // else the layout's file, else its default. The image size comes from the
@@ -52,8 +75,9 @@ enum class FrameStatus {
 };
 std::string_view to_string(FrameStatus status);
 
-enum class SourceFormat { kAuto, kRedwood, kTum, kSevenScenes, kOpen3d, kOni };
-// "auto", "redwood", "tum", "7scenes", "open3d", "oni"; InvalidArgument otherwise.
+enum class SourceFormat { kAuto, kRedwood, kTum, kSevenScenes, kOpen3d, kBag, kKlg, kSens, kOni };
+// "auto", "redwood", "tum", "7scenes", "open3d", "bag", "klg", "sens", "oni";
+// InvalidArgument otherwise.
 SourceFormat parse_source_format(std::string_view name);
 
 // Which of a scan's frames a source visits (--stride, --first, --last): the
@@ -90,11 +114,22 @@ struct SourceOptions {
   void check() const;
 };
 
+// Where the colour camera of a source whose colour is not registered to
+// depth is, as its recording says: the intrinsics of its images once scaled
+// to the depth images' size (readers scale them), and the offset of the two
+// cameras (their small relative rotation is neglected, as
+// tracking::ColorRegistration does).
+struct ColorCamera {
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels of an image of the depth camera's size
+  Eigen::Vector3d depth_to_color_m =
+      Eigen::Vector3d::Zero();  // a depth-camera point P is at P + this in the colour camera
+};
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
 
-  // "redwood-zip", "redwood-folder", "tum", "7scenes", "open3d", "oni".
+  // "redwood-zip", "redwood-folder", "tum", "7scenes", "open3d", "realsense-bag", "klg", "sens", "oni".
   virtual std::string_view format_name() const = 0;
   // The path the source was opened from.
   virtual const std::filesystem::path& path() const = 0;
@@ -117,6 +152,9 @@ class FrameSource {
   // sees the same point). False for raw Kinect v1 frames (7-Scenes), whose
   // colour comes from a second camera; tracking::ColorRegistration maps it.
   virtual bool color_registered() const { return true; }
+  // The colour camera where color_registered() is false and the recording
+  // says where it is (RealSense bags, .sens); none for raw Kinect v1 (7-Scenes).
+  virtual std::optional<ColorCamera> color_camera() const { return std::nullopt; }
 
   // Reads the next frame into `frame`, reusing its image buffers. On kOk and
   // kBadFrame, frame.index and frame.timestamp_s name the frame; on kBadFrame
@@ -126,6 +164,10 @@ class FrameSource {
   virtual const std::string& message() const = 0;
   // Starts again at the first frame.
   virtual void reset() = 0;
+  // Makes next() read the frame at `position` among those it visits (0 =
+  // the first; frame_count() or more: next() gives kEnd). The listed layouts
+  // jump there; the default resets and reads its way there.
+  virtual void seek(std::size_t position);
 };
 
 // Opens the sequence at `path` (options.check() is called). Throws IoError
@@ -137,5 +179,10 @@ class FrameSource {
 // for a bad selection, FormatError naming it when no frame is selected.
 std::unique_ptr<FrameSource> open_frame_source(const std::filesystem::path& path,
                                                const SourceOptions& options = {});
+
+// True if `path` is a file that open_frame_source reads as a scan (a zip, a
+// ROS bag, a .klg, .sens or .oni recording), told by its signature or extension
+// without reading further; false for other files (trajectories, meshes).
+bool is_scan_file(const std::filesystem::path& path);
 
 }  // namespace objscan::io

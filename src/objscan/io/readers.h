@@ -20,6 +20,14 @@ Sequence read_redwood_folder(const std::filesystem::path& folder, const SourceOp
 Sequence read_tum(const std::filesystem::path& folder, const SourceOptions& options);
 Sequence read_seven_scenes(const std::filesystem::path& folder, const SourceOptions& options);
 Sequence read_open3d(const std::filesystem::path& folder, const SourceOptions& options);
+// The recordings (one file each; frame_source.h describes them).
+Sequence read_realsense_bag(const std::filesystem::path& bag, const SourceOptions& options);
+Sequence read_klg(const std::filesystem::path& klg, const SourceOptions& options);
+Sequence read_sens(const std::filesystem::path& sens, const SourceOptions& options);
+
+// A .oni recording through OpenNI2's file playback (oni_reader.cpp; IoError
+// saying so in a build without OpenNI2). options.frames applies as it reads.
+std::unique_ptr<FrameSource> open_oni(const std::filesystem::path& file, const SourceOptions& options);
 
 // A .oni recording through OpenNI2's file playback (oni_reader.cpp; IoError
 // saying so in a build without OpenNI2). options.frames applies as it reads.
@@ -28,6 +36,7 @@ std::unique_ptr<FrameSource> open_oni(const std::filesystem::path& file, const S
 // What a path looks like (cheap checks on names only).
 bool is_zip_file(const std::filesystem::path& path);  // by the "PK" signature
 bool looks_like_oni(const std::filesystem::path& file);  // by OpenNI's "NI10" file signature
+bool is_rosbag_file(const std::filesystem::path& path);  // by the "#ROSBAG V" line (any version)
 bool looks_like_tum(const std::filesystem::path& folder);
 bool looks_like_seven_scenes(const std::filesystem::path& folder);
 bool looks_like_redwood_folder(const std::filesystem::path& folder);

@@ -1,7 +1,10 @@
 #include "objscan/io/sequence.h"
 
 #include "objscan/core/error.h"
+#include "objscan/io/decompress.h"
 #include "objscan/io/intrinsics_io.h"
+#include "objscan/io/raw_image.h"
+#include "objscan/io/ros_messages.h"
 #include "objscan/io/trajectory_io.h"
 
 namespace objscan::io::detail {
@@ -44,23 +47,37 @@ void drop_ground_truth(Sequence& seq) {
   seq.has_ground_truth = false;
 }
 
-// The size of the first depth image whose header reads.
-PngInfo first_depth_size(Sequence& seq) {
+// The size of the depth images: the recording's, else that of the first
+// depth image whose header reads.
+ImageSize first_depth_size(Sequence& seq) {
+  if (seq.frames.empty()) throw_for_file(seq.path.string(), "the {} scan has no frames", seq.format_name);
+  if (seq.depth_size) return *seq.depth_size;
   Bytes bytes;
   std::string first_error;
   for (const FrameEntry& e : seq.frames) {
     if (e.depth.empty()) continue;
     try {
       seq.store->read(e.depth, bytes);
-      return read_png_info(bytes, seq.store->describe(e.depth));
+      const PngInfo info = read_png_info(bytes, seq.store->describe(e.depth));
+      return {info.width, info.height};
     } catch (const Error& err) {
       if (first_error.empty()) first_error = err.what();
     }
   }
-  if (seq.frames.empty()) throw_for_file(seq.path.string(), "the {} scan has no frames", seq.format_name);
   if (first_error.empty())
     throw_for_file(seq.path.string(), "the {} scan has no depth images (colour only)", seq.format_name);
   throw_for_file(seq.path.string(), "no depth image is readable; the first error: {}", first_error);
+}
+
+// The colour camera at the depth size: pixel centres map as the scaling of
+// scale_rgb_bilinear does (u_depth + 0.5 = (u_color + 0.5) * s).
+void scale_color_camera(Sequence& seq) {
+  if (!seq.native_color_camera) return;
+  const NativeColorCamera& n = *seq.native_color_camera;
+  const double sx = static_cast<double>(seq.camera.width) / n.size.width;
+  const double sy = static_cast<double>(seq.camera.height) / n.size.height;
+  seq.color_camera =
+      ColorCamera{n.fx * sx, n.fy * sy, (n.cx + 0.5) * sx - 0.5, (n.cy + 0.5) * sy - 0.5, n.depth_to_color_m};
 }
 
 void set_camera_size(Sequence& seq, int width, int height) {
@@ -105,14 +122,15 @@ void finish_sequence(Sequence& seq, const SourceOptions& options) {
   apply_intrinsics(seq, options);
   apply_depth(seq, options);
   if (!options.load_ground_truth) drop_ground_truth(seq);
-  const PngInfo info = first_depth_size(seq);
+  const ImageSize size = first_depth_size(seq);
   if (!options.read_images) {
     // Poses only: intrinsics that do not fit the images harm nobody here.
-    seq.camera.width = info.width;
-    seq.camera.height = info.height;
+    seq.camera.width = size.width;
+    seq.camera.height = size.height;
     return;
   }
-  set_camera_size(seq, info.width, info.height);
+  set_camera_size(seq, size.width, size.height);
+  scale_color_camera(seq);
 }
 
 SequenceSource::SequenceSource(Sequence seq, const SourceOptions& options)
@@ -147,18 +165,75 @@ FrameStatus SequenceSource::next(RgbdFrame& frame) {
   return FrameStatus::kOk;
 }
 
-void SequenceSource::decode(const FrameEntry& e, RgbdFrame& frame) {
-  const PinholeCamera& cam = seq_.camera;
+void SequenceSource::decode_depth(const FrameEntry& e) {
   seq_.store->read(e.depth, bytes_);
   seq_.store->describe_into(e.depth, name_);
-  decode_png_u16(bytes_, raw_, name_);
+  const PinholeCamera& cam = seq_.camera;
+  const std::size_t raw_bytes = static_cast<std::size_t>(cam.width) * cam.height * 2;
+  switch (seq_.depth_codec) {
+    case DepthCodec::kPng:
+      decode_png_u16(bytes_, raw_, name_);
+      break;
+    case DepthCodec::kRaw16:
+      raw_u16_from_bytes(bytes_, cam.width, cam.height, raw_, name_);
+      break;
+    case DepthCodec::kRawOrZlib16:
+      if (bytes_.size() == raw_bytes) {
+        raw_u16_from_bytes(bytes_, cam.width, cam.height, raw_, name_);
+        break;
+      }
+      [[fallthrough]];
+    case DepthCodec::kZlib16:
+      zlib_decompress(bytes_, raw_bytes, inflated_, name_);
+      raw_u16_from_bytes(inflated_, cam.width, cam.height, raw_, name_);
+      break;
+    case DepthCodec::kRosImage:
+      decode_ros_depth(bytes_, raw_, name_);
+      break;
+  }
+}
+
+void SequenceSource::decode_color(const FrameEntry& e, ImageRgb8& color) {
+  seq_.store->read(e.color, bytes_);
+  seq_.store->describe_into(e.color, name_);
+  switch (seq_.color_codec) {
+    case ColorCodec::kImageFile:
+      io::decode_color(bytes_, color, name_);
+      break;
+    case ColorCodec::kRawRgb8:
+    case ColorCodec::kRawRgb8OrImageFile: {
+      const ImageSize s = seq_.color_size.value_or(ImageSize{seq_.camera.width, seq_.camera.height});
+      const std::size_t raw = static_cast<std::size_t>(s.width) * s.height * 3;
+      if (seq_.color_codec == ColorCodec::kRawRgb8 || bytes_.size() == raw)
+        raw_rgb_from_bytes(bytes_, s.width, s.height, color, name_);
+      else
+        io::decode_color(bytes_, color, name_);
+      break;
+    }
+    case ColorCodec::kRosImage:
+      decode_ros_color(bytes_, color, name_);
+      break;
+  }
+}
+
+void SequenceSource::decode(const FrameEntry& e, RgbdFrame& frame) {
+  const PinholeCamera& cam = seq_.camera;
+  decode_depth(e);
   if (raw_.width() != cam.width || raw_.height() != cam.height)
     throw_for_file(name_, "depth image is {}x{}, the sequence's are {}x{}", raw_.width(), raw_.height(),
                    cam.width, cam.height);
   depth_raw_to_m(raw_, seq_.depth, frame.depth_m);
-  seq_.store->read(e.color, bytes_);
-  seq_.store->describe_into(e.color, name_);
-  decode_color(bytes_, frame.color, name_);
+  if (seq_.native_color_camera) {
+    // A second camera: its images are scaled to the depth size.
+    decode_color(e, native_color_);
+    const ImageSize n = seq_.native_color_camera->size;
+    if (native_color_.width() != n.width || native_color_.height() != n.height)
+      throw_for_file(name_, "colour image is {}x{}, the recording's colour stream is {}x{}", native_color_.width(),
+                     native_color_.height(), n.width, n.height);
+    scale_rgb_bilinear(native_color_, cam.width, cam.height, frame.color);
+  } else {
+    decode_color(e, frame.color);
+  }
   if (frame.color.width() != cam.width || frame.color.height() != cam.height)
     throw_for_file(name_, "colour image is {}x{}, its depth image is {}x{}", frame.color.width(),
                    frame.color.height(), cam.width, cam.height);

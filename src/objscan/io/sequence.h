@@ -1,9 +1,13 @@
 // The building block every reader shares: a layout reader only lists the
 // frames (a Sequence: file names in a FileStore, timestamps, ground truth,
-// the layout's camera and depth defaults); SequenceSource then decodes them
-// one by one into reused buffers. Internal to io (frame_source.h is the API).
+// the layout's camera and depth defaults, how its bytes are encoded);
+// SequenceSource then decodes them one by one into reused buffers. The
+// folder layouts store image files; the recordings (.bag, .klg, .sens) store
+// raw or compressed buffers inside one file, which their FileStore hands out
+// by name. Internal to io (frame_source.h is the API).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -28,6 +32,36 @@ struct FrameEntry {
   std::optional<Pose> world_from_camera_gt;  // ground truth known at open
 };
 
+// How a frame's stored depth bytes become a raw depth image.
+enum class DepthCodec {
+  kPng,          // a 16-bit greyscale PNG file
+  kRaw16,        // depth_size pixels of little-endian uint16, row-major (.klg, .sens raw_ushort)
+  kZlib16,       // the same, as a zlib stream (.sens zlib_ushort)
+  kRawOrZlib16,  // kRaw16 if the bytes are exactly that size, else kZlib16 (ElasticFusion's .klg rule)
+  kRosImage,     // a sensor_msgs/Image message, mono16 or 16UC1 (RealSense .bag; ros_messages.h)
+};
+
+// How a frame's stored colour bytes become an RGB image.
+enum class ColorCodec {
+  kImageFile,           // a PNG or JPEG file, told by its signature
+  kRawRgb8,             // color_size pixels of RGB8, row-major (.sens raw)
+  kRawRgb8OrImageFile,  // kRawRgb8 if the bytes are exactly that size, else kImageFile (.klg)
+  kRosImage,            // a sensor_msgs/Image message: rgb8, bgr8, rgba8, bgra8 or mono8 (RealSense .bag)
+};
+
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+};
+
+// A colour camera that is not the depth camera, at its own image size (the
+// recording's values; finish_sequence scales them to the depth size).
+struct NativeColorCamera {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  ImageSize size;                                              // the colour images' size
+  Eigen::Vector3d depth_to_color_m = Eigen::Vector3d::Zero();  // FrameSource::ColorCamera
+};
+
 struct Sequence {
   std::string format_name;      // FrameSource::format_name()
   std::filesystem::path path;   // what was opened
@@ -41,6 +75,15 @@ struct Sequence {
   bool has_ground_truth = false;
   bool color_registered = true; // FrameSource::color_registered()
   FrameSelection selection;     // applied by select_frames (FrameSource::selection())
+  DepthCodec depth_codec = DepthCodec::kPng;
+  ColorCodec color_codec = ColorCodec::kImageFile;
+  std::optional<ImageSize> depth_size;  // known from the recording (else read from the first depth image)
+  std::optional<ImageSize> color_size;  // the raw colour's size (kRawRgb8); else the decoded image's
+  // Set when colour and depth are separate cameras: colour is scaled to the
+  // depth size as it is decoded, and FrameSource::color_camera() tells
+  // where it is (finish_sequence sets color_camera from it).
+  std::optional<NativeColorCamera> native_color_camera;
+  std::optional<ColorCamera> color_camera;  // native_color_camera at the depth size
 };
 
 // Keeps the frames `selection` names (frame_source.h, FrameSelection) and
@@ -69,13 +112,17 @@ class SequenceSource final : public FrameSource {
   bool has_timestamps() const override { return seq_.has_timestamps; }
   bool has_ground_truth() const override { return seq_.has_ground_truth; }
   bool color_registered() const override { return seq_.color_registered; }
+  std::optional<ColorCamera> color_camera() const override { return seq_.color_camera; }
   FrameStatus next(RgbdFrame& frame) override;
   const std::string& message() const override { return message_; }
   void reset() override { next_ = 0; }
+  void seek(std::size_t position) override { next_ = std::min(position, seq_.frames.size()); }
 
  private:
   FrameStatus bad(std::string message);
   void decode(const FrameEntry& entry, RgbdFrame& frame);
+  void decode_depth(const FrameEntry& entry);
+  void decode_color(const FrameEntry& entry, ImageRgb8& color);
 
   Sequence seq_;
   bool compute_intensity_;
@@ -85,6 +132,8 @@ class SequenceSource final : public FrameSource {
   Bytes bytes_;      // the file being decoded (reused)
   std::string name_; // its name for messages (reused)
   ImageU16 raw_;     // raw depth (reused)
+  Bytes inflated_;   // decompressed depth (reused)
+  ImageRgb8 native_color_;  // colour at its own size before scaling (reused)
 };
 
 }  // namespace objscan::io::detail

@@ -96,6 +96,17 @@ const char* to_string(Status status) {
   return "?";
 }
 
+tracking::ColorRegistration color_registration_for(const std::string& text, const io::FrameSource& source) {
+  std::optional<tracking::ColorRegistration> camera;
+  if (const auto c = source.color_camera()) {
+    camera.emplace();
+    camera->enabled = true;
+    camera->fx = c->fx, camera->fy = c->fy, camera->cx = c->cx, camera->cy = c->cy;
+    camera->depth_to_color_m = c->depth_to_color_m;
+  }
+  return tracking::color_registration_for(text, source.color_registered(), camera);
+}
+
 std::string set_frame_times(tracking::TrackerOptions& t, const io::FrameSource& source, double assumed_hz) {
   if (source.has_timestamps() && t.frame_rate_hz == 0.0) return "timestamps";
   if (t.frame_rate_hz == 0.0) t.frame_rate_hz = assumed_hz;

@@ -42,6 +42,13 @@ namespace objscan::pipeline {
 std::string set_frame_times(tracking::TrackerOptions& tracker, const io::FrameSource& source,
                             double assumed_hz = tracking::kAssumedFrameRateHz);
 
+// The colour registration a --color-camera value names for `source`
+// (tracking::color_registration_for): "auto" registers the colour of a
+// source that is not registered to depth with the colour camera the source
+// describes (FrameSource::color_camera(): RealSense bags, .sens), else with
+// Kinect v1's nominal one (7-Scenes).
+tracking::ColorRegistration color_registration_for(const std::string& text, const io::FrameSource& source);
+
 struct ReconstructOptions {
   tracking::TrackerOptions tracker;  // odometry, preprocessing, TSDF, validation, recovery
   std::size_t max_frames = 0;        // stop after this many frames (0 = all)

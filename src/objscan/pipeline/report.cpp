@@ -84,8 +84,14 @@ nlohmann::json options_json(const ReconstructOptions& options) {
 }
 
 nlohmann::json gap_json(const tracking::Gap& g, bool resumed) {
-  return {{"first", g.first_index}, {"last", g.last_index}, {"frames", g.frames}, {"seconds", g.seconds},
-          {"reason", tracking::to_string(g.reason)}, {"detail", g.detail}, {"resumed", resumed}};
+  return {{"first", g.first_index},
+          {"last", g.last_index},
+          {"frames", g.frames},
+          {"seconds", g.seconds},
+          {"reason", tracking::to_string(g.reason)},
+          {"detail", g.detail},
+          {"resumed", resumed},
+          {"relocalised", g.relocalised}};
 }
 
 nlohmann::json gaps_json(const ReconstructResult& r) {

@@ -33,6 +33,12 @@ ColorRegistration color_registration_for(const std::string& text, bool source_co
   return source_color_registered ? ColorRegistration{} : ColorRegistration::kinect_v1();
 }
 
+ColorRegistration color_registration_for(const std::string& text, bool source_color_registered,
+                                         const std::optional<ColorRegistration>& source_camera) {
+  if (text == "auto" && !source_color_registered && source_camera) return *source_camera;
+  return color_registration_for(text, source_color_registered);
+}
+
 ColorRegistration parse_color_registration(const std::string& text) {
   if (text == "none") return {};
   if (text == "kinect1") return ColorRegistration::kinect_v1();

@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #if defined(__SSE2__)
@@ -52,6 +53,10 @@ ColorRegistration parse_color_registration(const std::string& text);
 // (FrameSource::color_registered(): raw Kinect v1, 7-Scenes), else none;
 // anything else as parse_color_registration.
 ColorRegistration color_registration_for(const std::string& text, bool source_color_registered);
+// The same, where the source says where its colour camera is (a RealSense
+// bag's or a .sens file's own calibration): "auto" is that camera.
+ColorRegistration color_registration_for(const std::string& text, bool source_color_registered,
+                                         const std::optional<ColorRegistration>& source_camera);
 
 namespace detail {
 

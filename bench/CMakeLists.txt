@@ -33,3 +33,7 @@ objscan_target_options(calibrate_validation)
 # objscan record headless: encode + write + zip frames/s at PNG levels and encoder counts.
 objscan_benchmark(bench_record SOURCES bench_record.cpp DEPS objscan::capture)
 target_compile_definitions(bench_record PRIVATE OBJSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# objscan inspect's mesh stages (topology, ghosting, coverage, thumbnail) on a 720k-triangle mesh.
+objscan_layer_benchmark(inspect objscan::inspect)
+# dataset site of the 10,933-scan Redwood metadata (goal: < 10 s).
+objscan_layer_benchmark(site objscan::site objscan::dataset)

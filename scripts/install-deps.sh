@@ -17,6 +17,8 @@ PACKAGES=(
   libopenni2-dev libglfw3-dev libgl-dev libimgui-dev xvfb xauth libgl1-mesa-dri
   # the Python module (issue 23) and the recording formats it reads
   pybind11-dev python3-dev python3-numpy python3-pytest zlib1g-dev libbz2-dev liblz4-dev
+  # the dataset web site (issue 22): three.js for its mesh viewer, Chromium to test it
+  libjs-three chromium
 )
 
 missing=()

@@ -4,10 +4,11 @@ add_executable(objscan
   main.cpp subcommands.cpp frame_selection.cpp version.cpp
   info.cpp synth.cpp eval.cpp integrate.cpp reconstruct.cpp reconstruct_hifi.cpp
   dataset.cpp dataset_batch.cpp dataset_catalog.cpp dataset_download.cpp dataset_screen.cpp
+  dataset_site.cpp inspect.cpp
   record.cpp)
 target_include_directories(objscan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(objscan PRIVATE
-  objscan::core objscan::io objscan::synth objscan::eval objscan::tsdf objscan::pipeline objscan::hifi objscan::dataset
+  objscan::core objscan::io objscan::synth objscan::eval objscan::tsdf objscan::pipeline objscan::hifi objscan::dataset objscan::inspect objscan::site
   objscan::capture
   objscan::commands
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -58,6 +58,7 @@ void add_dataset(CLI::App& sub) {
   dataset_cli::add_download_command(sub);
   dataset_cli::add_screen_command(sub);
   dataset_cli::add_batch_commands(sub);
+  dataset_cli::add_site_command(sub);
 }
 
 }  // namespace objscan::cli

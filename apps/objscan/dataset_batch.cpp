@@ -26,6 +26,7 @@ struct BatchArgs {
   bool slurm = false;
   ds::SlurmOptions slurm_options;
   bool quiet = false;
+  bool no_inspect = false;
 };
 
 void print_plan_counts(std::size_t done, std::size_t ingested, std::size_t rejected, std::size_t missing) {
@@ -55,7 +56,8 @@ void run_local(ds::Catalog& c, const BatchArgs& a) {
   CancelOnSignal signals;
   const auto sum = ds::run_local_batch(c, a.batch, signals.flag(), [&](const ds::ResultRecord& r) {
     if (a.quiet) return;
-    fmt::print("{}\t{}\t{:.1f} s{}\n", r.scan_id, ds::to_string(r.status), r.seconds,
+    const std::string verdict = r.verdict ? fmt::format("\t{} {:.2f}", *r.verdict, r.score.value_or(0.0)) : "";
+    fmt::print("{}\t{}\t{:.1f} s{}{}\n", r.scan_id, ds::to_string(r.status), r.seconds, verdict,
                r.reason.empty() ? "" : "\t" + r.reason);
     std::fflush(stdout);
   });
@@ -81,6 +83,11 @@ void add_batch(CLI::App& parent) {
   sub->add_option("--job-command", b.job_command,
                   "command per scan with {objscan} {scan} {out} {id} {category} {pipeline} {run} "
                   "(default: {objscan} reconstruct {scan} [--pipeline hifi] -o {out})");
+  sub->add_option("--inspect-command", b.inspect_command,
+                  "run in each successful job's folder to judge it (its inspection.json gives Table 1's "
+                  "\"selected\"); same placeholders")
+      ->capture_default_str();
+  sub->add_flag("--no-inspect", a->no_inspect, "do not inspect the reconstructions");
   sub->add_option("--out", a->out, "output folder of the run (default: <dataset>/runs/<run>)");
   sub->add_option("--timeout", b.timeout_s, "kill a job after this many seconds (0 = never)")->capture_default_str();
   sub->add_flag("--retry-lost", b.retry_lost, "also rerun scans that lost tracking");
@@ -102,6 +109,7 @@ void add_batch(CLI::App& parent) {
     a->batch.version = kVersion;
     if (!a->out.empty()) a->batch.output_root = a->out;
     a->batch.show_progress = !a->quiet;
+    if (a->no_inspect) a->batch.inspect_command.clear();
     auto c = ds::Catalog::open(a->dir);
     if (a->slurm) run_slurm(c, *a);
     else run_local(c, *a);
@@ -116,7 +124,8 @@ void add_run_task(CLI::App& parent) {
   sub->add_option("--index", *index, "task index")->required();
   sub->callback([manifest, index] {
     const auto r = ds::run_slurm_task(*manifest, *index);
-    fmt::print("{}\t{}\t{:.1f} s\t{}\n", r.scan_id, ds::to_string(r.status), r.seconds, r.reason);
+    fmt::print("{}\t{}\t{:.1f} s\t{}{}\n", r.scan_id, ds::to_string(r.status), r.seconds, r.reason,
+               r.verdict ? "\t" + *r.verdict : std::string());
   });
 }
 

@@ -25,6 +25,7 @@ void add_catalog_commands(CLI::App& dataset);
 void add_download_command(CLI::App& dataset);
 void add_batch_commands(CLI::App& dataset);
 void add_screen_command(CLI::App& dataset);
+void add_site_command(CLI::App& dataset);
 
 // While alive, SIGINT, SIGTERM and SIGHUP do not kill the process: they
 // raise flag() (waited for by a thread of its own), so that long commands

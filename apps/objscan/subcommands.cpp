@@ -13,6 +13,8 @@ std::span<const Subcommand> subcommands() {
       {"integrate", "fuse a scan at known poses into a TSDF and write its coloured mesh (PLY)", &add_integrate},
       {"reconstruct", "track a scan frame to model (hybrid odometry), fuse it; mesh, trajectory, report",
        &add_reconstruct},
+      {"inspect", "judge a reconstruction without ground truth: consistency, tracking, mesh; verdict, thumbnail",
+       &add_inspect},
       {"record", "record scans from a camera, a recording or a synthetic scene (window, or --no-window)", &add_record},
   };
   return kTable;

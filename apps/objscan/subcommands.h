@@ -45,6 +45,7 @@ void add_dataset(CLI::App& sub);
 void add_synth(CLI::App& sub);
 void add_integrate(CLI::App& sub);
 void add_reconstruct(CLI::App& sub);
+void add_inspect(CLI::App& sub);
 void add_record(CLI::App& sub);
 
 }  // namespace objscan::cli

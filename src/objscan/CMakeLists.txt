@@ -13,5 +13,7 @@ add_subdirectory(tracking)      # -> odometry, tsdf
 add_subdirectory(pipeline)      # -> tracking, io
 add_subdirectory(hifi)          # -> pipeline, scene, tracking
 add_subdirectory(dataset)       # -> io
+add_subdirectory(inspect)       # -> eval, io, registration
+add_subdirectory(site)          # -> dataset, inspect, io (the dataset's web site)
 add_subdirectory(commands)      # -> hifi, pipeline, eval, io (the CLI's and Python's commands)
 add_subdirectory(capture)       # -> io, synth, tracking (dataset: catalog categories, child jobs)

@@ -1,14 +1,16 @@
 #include "objscan/dataset/batch.h"
 
-#include <signal.h>
-
 #include <chrono>
 #include <thread>
+
+#include <fmt/format.h>
+#include <signal.h>
 
 #include "dataset_testing.h"
 #include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
 #include "objscan/dataset/process.h"
+#include "objscan/dataset/report.h"
 #include "testing/testing.h"
 
 namespace objscan::dataset {
@@ -151,8 +153,17 @@ TEST(DatasetBatch, FinishedFolderOfAKilledBatchIsIngestedNotRerun) {
   BatchFixture f("batch");
   const RunRecord run = open_batch_run(*f.catalog, f.options());
   // A worker finished ok1 and renamed its folder, then the batch died before recording it.
-  JobSpec spec{run.name, "ok1", f.scans[0].path.string(), "car", "fast", run.job_command,
-               testing::objscan_binary(), run.output_dir, 0.0, ""};
+  JobSpec spec{run.name,
+               "ok1",
+               f.scans[0].path.string(),
+               "car",
+               "fast",
+               run.job_command,
+               testing::objscan_binary(),
+               run.output_dir,
+               0.0,
+               "",
+               ""};
   ASSERT_EQ(run_scan_job(spec, "dead-1")->status, Status::success);
   fs::create_directories(fs::path(run.output_dir) / "ok2.tmp-deadhost-99");  // a half-written one
   RunLock lock(run.output_dir);
@@ -222,6 +233,53 @@ TEST(DatasetBatch, BadSelectionsAndRunsAreClearErrors) {
   o = f.options();
   o.pipeline = "medium";
   EXPECT_THROW(o.check(), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace objscan::dataset
+
+namespace objscan::dataset {
+namespace {
+
+TEST(DatasetBatch, InspectionVerdictsAreRecordedAndFillSelected) {
+  BatchFixture f("batch_inspect");
+  BatchOptions o = f.options();
+  o.inspect_command =
+      fmt::format("sh '{}' {{out}} {{id}}", (testing::source_dir() / "tests/dataset/test_inspect.sh").string());
+  run_local_batch(*f.catalog, o);
+  const auto res = f.results();
+  EXPECT_EQ(res.at("ok1").verdict, "accept");
+  EXPECT_EQ(res.at("ok1").score, 0.8);
+  EXPECT_EQ(res.at("ok2").verdict, "reject");
+  EXPECT_EQ(res.at("ok2").verdict_reasons, "doubled surfaces; frames 3-9 disagree");
+  EXPECT_EQ(res.at("nodepth").verdict, "reject");  // lost: inspected too (rejected)
+  EXPECT_FALSE(res.at("corrupt").verdict);         // failed: nothing to inspect
+  // The verdict travels in result.json (SLURM's collect reads it back).
+  const ResultRecord back = read_result_file(res.at("ok2").output_dir);
+  EXPECT_EQ(back.verdict, "reject");
+  EXPECT_EQ(back.score, 0.3);
+  // Table 1: two of the three reconstructed scans selected.
+  const RunReport report = make_report(*f.catalog, "test");
+  EXPECT_EQ(report.total.reconstructed, 3);
+  EXPECT_EQ(report.total.selected, 2);
+  EXPECT_EQ(report.total.inspected, 4);
+  EXPECT_THAT(format_report(report, ReportFormat::md), ::testing::HasSubstr("| 2 | 33.3% |"));
+}
+
+TEST(DatasetBatch, MissingOrMalformedInspectionLeavesNoVerdictAndSaysWhy) {
+  ResultRecord r;
+  const fs::path dir = objscan::testing::make_temp_dir("inspection_file");
+  apply_inspection(dir, r);
+  EXPECT_FALSE(r.verdict);
+  EXPECT_THAT(r.verdict_reasons, ::testing::HasSubstr("no inspection.json"));
+  write_file_atomic(dir / kInspectionFile, "{\"verdict\": \"maybe\", \"score\": 1}");
+  apply_inspection(dir, r);
+  EXPECT_FALSE(r.verdict);
+  EXPECT_THAT(r.verdict_reasons, ::testing::HasSubstr("unknown verdict 'maybe'"));
+  write_file_atomic(dir / kInspectionFile, "{\"verdict\": \"accept\", \"score\": 0.7, \"reasons\": []}");
+  apply_inspection(dir, r);
+  EXPECT_EQ(r.verdict, "accept");
+  EXPECT_EQ(r.score, 0.7);
 }
 
 }  // namespace

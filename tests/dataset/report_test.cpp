@@ -69,8 +69,8 @@ TEST(DatasetReport, TableOnePerCategoryWithTotalsAndReasons) {
   EXPECT_THAT(md, ::testing::HasSubstr("| **total** | 8 | 4 | 50.0% |"));
   EXPECT_THAT(md, ::testing::HasSubstr("a\\|b"));
   const std::string csv = format_report(r, ReportFormat::csv);
-  EXPECT_THAT(csv, ::testing::HasSubstr("car,4,2,0.5000,1,1,0\n"));
-  EXPECT_THAT(csv, ::testing::HasSubstr("total,8,4,0.5000,2,1,1\n"));
+  EXPECT_THAT(csv, ::testing::HasSubstr("car,4,2,0.5000,1,1,0,0,0,0.0000\n"));
+  EXPECT_THAT(csv, ::testing::HasSubstr("total,8,4,0.5000,2,1,1,0,0,0.0000\n"));
   const auto j = nlohmann::json::parse(format_report(r, ReportFormat::json));
   EXPECT_EQ(j["total"]["reconstructed"], 4);
   EXPECT_EQ(j["categories"].size(), 4u);

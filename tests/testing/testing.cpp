@@ -1,9 +1,10 @@
 #include "testing/testing.h"
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace objscan::testing {
 
@@ -42,7 +43,10 @@ fs::path fixtures_dir() { return source_dir() / "tests" / "data"; }
 fs::path make_temp_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string tag = name;
-  if (info) tag += std::string("_") + info->test_suite_name() + "_" + info->name();
+  if (info)
+    tag += std::string("_") + info->test_suite_name() + "_" + info->name();
+  else  // a suite's fixture (SetUpTestSuite): ctest runs each test of the suite in its own process, at once
+    tag += "_" + std::to_string(::getpid());
   for (char& c : tag)
     if (c == '/') c = '_';
   const fs::path p = fs::temp_directory_path() / "objscan-tests" / tag;

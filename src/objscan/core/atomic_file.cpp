@@ -1,8 +1,8 @@
 #include "objscan/core/atomic_file.h"
 
-#include <unistd.h>
+#include <array>
 
-#include <sstream>
+#include <unistd.h>
 
 #include "objscan/core/error.h"
 
@@ -41,10 +41,21 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_for_file<IoError>(path.string(), "cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read into place at the file's size (a stringstream copies a large mesh
+  // several times over), then whatever follows (a file that grew; a pipe).
+  std::string out;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec) {
+    out.resize(static_cast<std::size_t>(size));
+    in.read(out.data(), static_cast<std::streamsize>(size));
+    out.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  std::array<char, 1 << 16> chunk;
+  while (in.read(chunk.data(), chunk.size()) || in.gcount() > 0)
+    out.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw_for_file<IoError>(path.string(), "read failed");
-  return ss.str();
+  return out;
 }
 
 }  // namespace objscan

@@ -32,6 +32,7 @@ void BatchOptions::check() const {
   require(name.find('/') == std::string::npos && name != "." && name != "..",
           "run name '{}' must not contain '/'", name);
   JobTemplate{command()};
+  if (!inspect_command.empty()) JobTemplate{inspect_command};
 }
 
 std::string BatchOptions::command() const {
@@ -176,8 +177,8 @@ BatchPlan plan_batch(Catalog& catalog, const BatchOptions& o, const RunRecord& r
       ++plan.rejected;
       continue;
     }
-    plan.todo.push_back(JobSpec{run.name, s.id, *s.path, s.category.value_or(""), run.pipeline,
-                                run.job_command, o.objscan_binary, run.output_dir, o.timeout_s, ""});
+    plan.todo.push_back(JobSpec{run.name, s.id, *s.path, s.category.value_or(""), run.pipeline, run.job_command,
+                                o.objscan_binary, run.output_dir, o.timeout_s, "", o.inspect_command});
   }
   return plan;
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "objscan/dataset/catalog.h"
+#include "objscan/dataset/job.h"
 #include "objscan/dataset/worker.h"
 
 namespace objscan::dataset {
@@ -30,6 +31,9 @@ struct BatchOptions {
   std::string objscan_binary = "objscan";  // the value of {objscan}
   std::string version;                  // objscan version recorded with a new run
   double timeout_s = 0.0;               // kill a job after this long (0 = never)
+  // Run in each successful job's folder to judge the reconstruction (worker.h:
+  // JobSpec::inspect_command; its verdict fills Table 1's "selected"); empty: none.
+  std::string inspect_command = default_inspect_command();
   bool retry_lost = false;              // rerun scans whose result is lost
   bool include_rejected = false;        // run scans that screening rejected
   bool skip_missing = false;            // skip scans without local data instead of failing

@@ -240,24 +240,25 @@ void Catalog::record_result(const ResultRecord& r) {
   sql::Transaction tx(db_);
   sql::Stmt st(db_, R"(
 INSERT INTO results(run_id, scan_id, status, lost_at, reason, metrics, output_dir, outputs,
-                    exit_code, started, finished, seconds, attempt)
-VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?)
+                    exit_code, started, finished, seconds, attempt, verdict, score, verdict_reasons)
+VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)
 ON CONFLICT(run_id, scan_id) DO UPDATE SET status = excluded.status,
   lost_at = excluded.lost_at, reason = excluded.reason, metrics = excluded.metrics,
   output_dir = excluded.output_dir, outputs = excluded.outputs, exit_code = excluded.exit_code,
   started = excluded.started, finished = excluded.finished, seconds = excluded.seconds,
+  verdict = excluded.verdict, score = excluded.score, verdict_reasons = excluded.verdict_reasons,
   attempt = results.attempt + 1)");
   st.bind(1, r.run_id).bind(2, r.scan_id).bind(3, to_string(r.status)).bind(4, r.lost_at);
   st.bind(5, r.reason).bind(6, r.metrics_json).bind(7, r.output_dir).bind(8, r.outputs_json);
   st.bind(9, r.exit_code).bind(10, r.started).bind(11, r.finished).bind(12, r.seconds);
-  st.bind(13, r.attempt).run();
+  st.bind(13, r.attempt).bind(14, r.verdict).bind(15, r.score).bind(16, r.verdict_reasons).run();
   tx.commit();
 }
 
 std::map<std::string, ResultRecord> Catalog::results(std::int64_t run_id) {
   sql::Stmt st(db_,
                "SELECT scan_id, status, lost_at, reason, metrics, output_dir, outputs, exit_code, "
-               "started, finished, seconds, attempt FROM results WHERE run_id = ?");
+               "started, finished, seconds, attempt, verdict, score, verdict_reasons FROM results WHERE run_id = ?");
   st.bind(1, run_id);
   std::map<std::string, ResultRecord> out;
   while (st.step()) {
@@ -275,6 +276,9 @@ std::map<std::string, ResultRecord> Catalog::results(std::int64_t run_id) {
     r.finished = st.text(9);
     r.seconds = st.f64(10);
     r.attempt = static_cast<int>(st.i64(11));
+    r.verdict = st.opt_text(12);
+    r.score = st.opt_f64(13);
+    r.verdict_reasons = st.text(14);
     out.emplace(r.scan_id, std::move(r));
   }
   return out;

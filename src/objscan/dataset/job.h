@@ -37,6 +37,9 @@ class JobTemplate {
 // plus "--pipeline hifi" for hifi. Throws InvalidArgument for another name.
 std::string default_job_command(std::string_view pipeline);
 
+// The inspection run after each successful job: "{objscan} inspect {out}".
+inline std::string default_inspect_command() { return "{objscan} inspect {out}"; }
+
 // The names a template may use.
 const std::vector<std::string>& job_placeholders();
 

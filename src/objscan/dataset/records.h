@@ -66,6 +66,12 @@ struct ResultRecord {
   std::string started, finished;        // UTC times
   double seconds = 0.0;                 // wall time of the job
   int attempt = 1;                      // how many times this scan was run in this run
+  // The inspection of a successful reconstruction (objscan inspect's
+  // inspection.json): accept or reject, its score and reasons; none when not
+  // inspected (or the inspection failed: verdict_reasons says why).
+  std::optional<std::string> verdict;
+  std::optional<double> score;
+  std::string verdict_reasons;  // "; "-separated
 };
 
 // What screening found for one scan.

@@ -1,6 +1,8 @@
 // The paper's Table 1 for one run: per category, the sequences run, those
-// reconstructed (status success) and the success rate, with totals, and
-// the failure reasons counted.
+// reconstructed (status success) and the success rate, those selected (the
+// reconstructions objscan inspect accepted: what the paper's authors chose
+// by eye, "812 reconstructed models were qualitatively inspected ... 398
+// models passed"), with totals, and the failure reasons counted.
 #pragma once
 
 #include <cstdint>
@@ -17,8 +19,14 @@ struct ReportRow {
   std::int64_t sequences = 0;      // scans with a result in the run
   std::int64_t reconstructed = 0;  // status success
   std::int64_t lost = 0, failed = 0, rejected = 0;
+  std::int64_t inspected = 0;  // reconstructions with a verdict
+  std::int64_t selected = 0;   // of those, accepted
   double success_rate() const {
     return sequences ? static_cast<double>(reconstructed) / static_cast<double>(sequences) : 0.0;
+  }
+  // selected / sequences (the share of the scans that gave a model worth keeping).
+  double selection_rate() const {
+    return sequences ? static_cast<double>(selected) / static_cast<double>(sequences) : 0.0;
   }
 };
 

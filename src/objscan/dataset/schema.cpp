@@ -11,7 +11,7 @@ namespace {
 
 // Migration i takes the schema from version i to version i + 1. Never edit a
 // released migration: append a new one.
-constexpr std::array<std::string_view, 3> kMigrations = {
+constexpr std::array<std::string_view, 4> kMigrations = {
     // v1: the catalog of scans and categories.
     R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL) WITHOUT ROWID;
@@ -76,6 +76,12 @@ CREATE TABLE screening(
   options TEXT NOT NULL,
   screened TEXT NOT NULL
 ) WITHOUT ROWID;
+)sql",
+    // v4: the inspection's verdict of each result (objscan inspect, run after each job).
+    R"sql(
+ALTER TABLE results ADD COLUMN verdict TEXT CHECK(verdict IN ('accept', 'reject'));
+ALTER TABLE results ADD COLUMN score REAL;
+ALTER TABLE results ADD COLUMN verdict_reasons TEXT NOT NULL DEFAULT '';
 )sql",
 };
 

@@ -22,10 +22,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json to_json(const JobSpec& j) {
-  return {{"run", j.run},           {"scan_id", j.scan_id},         {"scan_path", j.scan_path},
-          {"category", j.category}, {"pipeline", j.pipeline},       {"job_command", j.job_command},
-          {"objscan", j.objscan_binary}, {"output_root", j.output_root.string()},
-          {"timeout_s", j.timeout_s}, {"submission", j.submission}};
+  return {{"run", j.run},
+          {"scan_id", j.scan_id},
+          {"scan_path", j.scan_path},
+          {"category", j.category},
+          {"pipeline", j.pipeline},
+          {"job_command", j.job_command},
+          {"objscan", j.objscan_binary},
+          {"output_root", j.output_root.string()},
+          {"timeout_s", j.timeout_s},
+          {"submission", j.submission},
+          {"inspect_command", j.inspect_command}};
 }
 
 JobSpec job_spec_from_json(const json& j, const std::string& where) {
@@ -41,6 +48,7 @@ JobSpec job_spec_from_json(const json& j, const std::string& where) {
     s.output_root = j.at("output_root").get<std::string>();
     s.timeout_s = j.value("timeout_s", 0.0);
     s.submission = j.value("submission", "");
+    s.inspect_command = j.value("inspect_command", "");
     return s;
   } catch (const json::exception& e) {
     throw_for_file<FormatError>(where, "bad job description: {}", e.what());
@@ -120,6 +128,31 @@ ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool 
   return r;
 }
 
+void apply_inspection(const fs::path& out_dir, ResultRecord& r) {
+  const fs::path file = out_dir / kInspectionFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    const std::string line = last_log_line(out_dir / kInspectLog);
+    r.verdict_reasons = "not inspected: no " + std::string(kInspectionFile) + (line.empty() ? "" : " (" + line + ")");
+    return;
+  }
+  try {
+    const json j = json::parse(read_file(file));
+    const std::string v = j.at("verdict").get<std::string>();
+    if (v != "accept" && v != "reject") throw std::runtime_error("unknown verdict '" + v + "'");
+    r.verdict = v;
+    r.score = j.at("score").get<double>();
+    std::string reasons;
+    for (const json& x : j.value("reasons", json::array()))
+      reasons += (reasons.empty() ? "" : "; ") + x.get<std::string>();
+    r.verdict_reasons = reasons;
+  } catch (const std::exception& e) {
+    r.verdict.reset();
+    r.score.reset();
+    r.verdict_reasons = fmt::format("not inspected: {} is malformed: {}", kInspectionFile, e.what());
+  }
+}
+
 json result_to_json(const ResultRecord& r) {
   json j = {{"scan_id", r.scan_id},   {"status", std::string(to_string(r.status))},
             {"reason", r.reason},      {"metrics", json::parse(r.metrics_json)},
@@ -127,6 +160,9 @@ json result_to_json(const ResultRecord& r) {
             {"finished", r.finished},  {"seconds", r.seconds}};
   j["lost_at"] = r.lost_at ? json(*r.lost_at) : json(nullptr);
   j["exit_code"] = r.exit_code ? json(*r.exit_code) : json(nullptr);
+  j["verdict"] = r.verdict ? json(*r.verdict) : json(nullptr);
+  j["score"] = r.score ? json(*r.score) : json(nullptr);
+  j["verdict_reasons"] = r.verdict_reasons;
   return j;
 }
 
@@ -145,6 +181,9 @@ ResultRecord read_result_file(const fs::path& dir) {
     r.seconds = j.value("seconds", 0.0);
     if (j.contains("lost_at") && !j["lost_at"].is_null()) r.lost_at = j["lost_at"].get<std::int64_t>();
     if (j.contains("exit_code") && !j["exit_code"].is_null()) r.exit_code = j["exit_code"].get<int>();
+    if (j.contains("verdict") && !j["verdict"].is_null()) r.verdict = j["verdict"].get<std::string>();
+    if (j.contains("score") && !j["score"].is_null()) r.score = j["score"].get<double>();
+    r.verdict_reasons = j.value("verdict_reasons", "");
     r.output_dir = fs::absolute(dir).string();
     return r;
   } catch (const json::exception& e) {
@@ -262,6 +301,28 @@ std::optional<ResultRecord> execute(const JobSpec& spec, const fs::path& tmp,
   return judge_job(tmp, run.exit.exit_code, run.exit.signal, run.timed_out, spec.timeout_s);
 }
 
+// Runs the inspection in a finished job's folder; false if cancelled.
+bool inspect_job(const JobSpec& spec, const fs::path& tmp, ResultRecord& r, const std::atomic<bool>* cancel) {
+  const auto argv = JobTemplate(spec.inspect_command)
+                        .expand({{"objscan", spec.objscan_binary},
+                                 {"scan", spec.scan_path},
+                                 {"out", tmp.string()},
+                                 {"id", spec.scan_id},
+                                 {"category", spec.category},
+                                 {"pipeline", spec.pipeline},
+                                 {"run", spec.run}});
+  try {
+    Child child(ProcessSpec{argv, tmp / kInspectLog});
+    const JobRun run = supervise(child, spec.timeout_s, cancel);
+    if (run.cancelled) return false;
+  } catch (const IoError& e) {
+    r.verdict_reasons = fmt::format("not inspected: {}", e.what());
+    return true;
+  }
+  apply_inspection(tmp, r);
+  return true;
+}
+
 }  // namespace
 
 void write_result_folder(const fs::path& root, const ResultRecord& r, const json& extra,
@@ -291,6 +352,10 @@ std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string&
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> argv;
   auto r = execute(spec, tmp, argv, cancel);
+  // Inspected: every reconstruction, whole or lost (a lost one is rejected, and gets its thumbnail).
+  if (r && (r->status == Status::success || r->status == Status::lost) && !spec.inspect_command.empty() &&
+      !inspect_job(spec, tmp, *r, cancel))
+    r.reset();
   if (!r) {
     fs::remove_all(tmp, ec);
     return std::nullopt;

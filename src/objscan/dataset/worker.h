@@ -20,6 +20,8 @@ namespace objscan::dataset {
 inline constexpr const char* kResultFile = "result.json";  // written by the worker
 inline constexpr const char* kReportFile = "report.json";  // written by the job, optional
 inline constexpr const char* kJobLog = "job.log";          // the job's stdout and stderr
+inline constexpr const char* kInspectionFile = "inspection.json";  // written by the inspection, optional
+inline constexpr const char* kInspectLog = "inspect.log";          // the inspection's stdout and stderr
 
 // Everything a worker needs to run one scan (also one task of a SLURM manifest).
 struct JobSpec {
@@ -33,6 +35,10 @@ struct JobSpec {
   std::filesystem::path output_root;  // the run's output folder
   double timeout_s = 0.0;        // kill the job after this long (0 = never)
   std::string submission;        // the SLURM manifest it belongs to (written to result.json)
+  // Run after a job that succeeded or lost tracking, in its folder (the same
+  // placeholders): it writes <out>/inspection.json, whose verdict the result
+  // records. Empty: no inspection.
+  std::string inspect_command;
 };
 
 nlohmann::json to_json(const JobSpec& j);
@@ -44,6 +50,11 @@ JobSpec job_spec_from_json(const nlohmann::json& j, const std::string& where);
 // `tag` makes the temporary folder's name unique to this worker.
 std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string& tag,
                                          const std::atomic<bool>* cancel = nullptr);
+
+// Reads the verdict of <out_dir>/inspection.json into r (verdict, score,
+// reasons); when the file is missing or malformed, leaves the verdict empty
+// and says why in verdict_reasons.
+void apply_inspection(const std::filesystem::path& out_dir, ResultRecord& r);
 
 // Judges a finished job from its exit and its optional report.json.
 ResultRecord judge_job(const std::filesystem::path& out_dir, int exit_code, int signal,

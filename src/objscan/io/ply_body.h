@@ -50,6 +50,15 @@ class PlyBinarySource {
     pos_ += bytes;
   }
   std::size_t remaining() const { return data_.size() - pos_; }
+  // Values in the machine's byte order (no swap needed): the packed fast paths of ply.cpp.
+  bool native() const { return !swap_; }
+  // The next `bytes` bytes of the body, consumed.
+  const char* take(std::size_t bytes) {
+    if (data_.size() - pos_ < bytes) truncated();
+    const char* p = data_.data() + pos_;
+    pos_ += bytes;
+    return p;
+  }
 
   [[noreturn]] void truncated() const {
     throw FormatError(fmt::format("{}: truncated PLY: the binary body ends in {}", *where_.file,

@@ -12,6 +12,12 @@ function(objscan_target_options target)
   if(OBJSCAN_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
+  if(OBJSCAN_FUZZ)
+    # Every library instrumented for libFuzzer's coverage, with ASan and UBSan (fuzz/).
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
   if(OBJSCAN_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)

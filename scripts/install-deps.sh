@@ -19,6 +19,8 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-pytest zlib1g-dev libbz2-dev liblz4-dev
   # the dataset web site (issue 22): three.js for its mesh viewer, Chromium to test it
   libjs-three chromium
+  # make fuzz (issue 24): clang and its libFuzzer runtime
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -134,6 +134,14 @@ TEST(DatasetRedwoodImport, BadMetadataNamesTheFile) {
   }
   write_meta(dir / "c", R"([1, 2])", "{}", "[]");
   EXPECT_THROW(import_redwood(c, dir / "c"), FormatError);
+  // A number too large for any type (found by fuzz_catalog): a FormatError, not nlohmann's out_of_range.
+  write_meta(dir / "d", "4199e9919", "{}", "[]");
+  try {
+    import_redwood(c, dir / "d");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("rgbds.json"));
+  }
   EXPECT_EQ(compute_stats(c).ids, 0);  // nothing half-imported
 }
 

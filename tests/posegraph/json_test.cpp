@@ -79,6 +79,10 @@ TEST(PoseGraphJson, MalformedFilesNameTheFileAndField) {
   const auto truncated = dir / "truncated.json";
   std::ofstream(truncated) << good.dump().substr(0, 50);
   EXPECT_THROW(read_pose_graph(truncated), FormatError);
+  // A number too large for a double: nlohmann's out_of_range becomes the file's FormatError.
+  const auto overflow = dir / "overflow.json";
+  std::ofstream(overflow) << R"({"format": "objscan-pose-graph", "version": 1e99999})";
+  EXPECT_THROW(read_pose_graph(overflow), FormatError);
   EXPECT_THROW(read_pose_graph(dir / "missing.json"), IoError);
 }
 

@@ -104,7 +104,7 @@ nlohmann::json read_json_file(const fs::path& path) {
   const std::string text = read_file(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number too large
     throw_for_file<FormatError>(path.string(), "not valid JSON: {}", e.what());
   }
 }

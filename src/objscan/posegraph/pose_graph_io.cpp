@@ -168,7 +168,7 @@ PoseGraph read_pose_graph(const std::filesystem::path& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number too large
     throw_for_file(path.string(), "not valid JSON: {}", e.what());
   }
   return pose_graph_from_json(j, path.string());

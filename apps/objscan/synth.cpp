@@ -49,13 +49,7 @@ struct SynthArgs {
 PinholeCamera camera_for(int width, int height) {
   require(width >= 16 && height >= 16 && width <= 8192 && height <= 8192,
           "--width and --height must be in [16, 8192] (got {} x {})", width, height);
-  PinholeCamera c = PinholeCamera::primesense();
-  c.fx *= width / 640.0;
-  c.fy *= height / 480.0;
-  c.cx = width / 2.0 - 0.5;
-  c.cy = height / 2.0 - 0.5;
-  c.width = width;
-  c.height = height;
+  const PinholeCamera c = PinholeCamera::primesense(width, height);
   c.check();
   return c;
 }

@@ -10,6 +10,7 @@
 
 #include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
+#include "objscan/inspect/region.h"
 #include "objscan/io/frame_source.h"
 #include "objscan/io/ply.h"
 #include "objscan/io/redwood_writer.h"
@@ -23,17 +24,6 @@
 namespace objscan::inspect::testing {
 
 namespace {
-
-PinholeCamera camera_for(int width, int height) {
-  PinholeCamera c = PinholeCamera::primesense();
-  c.fx *= width / 640.0;
-  c.fy *= height / 480.0;
-  c.cx = width / 2.0 - 0.5;
-  c.cy = height / 2.0 - 0.5;
-  c.width = width;
-  c.height = height;
-  return c;
-}
 
 // The nearest t > 0 where the ray o + t d (d unit) meets the capsule of
 // segment [a, b] and radius r, if any.
@@ -85,7 +75,7 @@ void paint_arm(RgbdFrame& f, const PinholeCamera& c, const Eigen::Vector3d& a, c
 }  // namespace
 
 void write_synth_scan(const fs::path& zip, const SynthScan& s) {
-  const PinholeCamera camera = camera_for(s.width, s.height);
+  const PinholeCamera camera = PinholeCamera::primesense(s.width, s.height);
   synth::PathOptions po;
   po.frames = s.frames;
   po.seed = s.seed;
@@ -180,18 +170,7 @@ Trajectory inject(const Trajectory& t, const FaultSpec& f, const Eigen::Vector3d
   return out;
 }
 
-Eigen::Vector3d looked_at(const Trajectory& t) {
-  // Minimises the sum of squared distances to the optical axes: sum (I - d d^T) (x - c) = 0.
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (const StampedPose& p : t) {
-    const Eigen::Vector3d d = p.world_from_camera.linear().col(2), c = p.world_from_camera.translation();
-    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
-    A += P;
-    b += P * c;
-  }
-  return A.ldlt().solve(b);
-}
+Eigen::Vector3d looked_at(const Trajectory& t) { return where_axes_meet(t).point; }
 
 Eigen::Vector3d world_up(const Trajectory& t) {
   Eigen::Vector3d down = Eigen::Vector3d::Zero();

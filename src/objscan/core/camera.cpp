@@ -18,6 +18,17 @@ void PinholeCamera::check() const {
           height);
 }
 
+PinholeCamera PinholeCamera::primesense(int width, int height) {
+  PinholeCamera c;
+  c.fx *= width / 640.0;
+  c.fy *= height / 480.0;
+  c.cx = width / 2.0 - 0.5;
+  c.cy = height / 2.0 - 0.5;
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
 PinholeCamera PinholeCamera::scaled(double factor) const {
   require(factor > 0, "camera: scale factor {} must be positive", factor);
   PinholeCamera c = *this;

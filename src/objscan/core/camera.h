@@ -26,6 +26,10 @@ struct PinholeCamera {
 
   // The PrimeSense Carmine of the Redwood dataset (and ICL-NUIM, TUM defaults).
   static PinholeCamera primesense() { return {}; }
+  // The same at another image size with the same field of view (focal
+  // lengths scaled per axis, principal point at the image centre): synthetic
+  // scans at 320x240 and the like.
+  static PinholeCamera primesense(int width, int height);
 
   // Throws InvalidArgument if the model is not usable (non-positive focal
   // lengths or size, principal point far outside the image).

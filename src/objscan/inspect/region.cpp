@@ -7,10 +7,7 @@
 
 namespace objscan::inspect {
 
-Region object_region(const Trajectory& t, double radius_factor) {
-  Region r;
-  if (t.empty()) return r;
-  // The point nearest to every optical axis: sum_i (I - d_i d_i^T)(x - c_i) = 0.
+AxesMeet where_axes_meet(const Trajectory& t) {
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   for (const StampedPose& p : t) {
@@ -20,9 +17,16 @@ Region object_region(const Trajectory& t, double radius_factor) {
     b += P * c;
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A / double(t.size()));
-  // Axes in one direction only (a sweep along a wall) leave A singular along it.
-  if (eig.eigenvalues().minCoeff() <= 0.05) return r;
-  const Eigen::Vector3d centre = A.ldlt().solve(b);
+  return {A.ldlt().solve(b), eig.eigenvalues().minCoeff()};
+}
+
+Region object_region(const Trajectory& t, double radius_factor) {
+  Region r;
+  if (t.empty()) return r;
+  const AxesMeet meet = where_axes_meet(t);
+  // Axes in one direction only (a sweep along a wall) leave the projectors' sum singular along it.
+  if (meet.min_eigenvalue <= 0.05) return r;
+  const Eigen::Vector3d& centre = meet.point;
   // An object scan looks at its object: the point is in front of (nearly) every camera. Cameras
   // looking out from the middle of a room meet, in the least-squares sense, behind some of them.
   std::size_t in_front = 0;

@@ -25,6 +25,16 @@ struct Region {
   }
 };
 
+// The point nearest to every camera's optical axis, least squares:
+// sum_i (I - d_i d_i^T)(x - c_i) = 0; and the smallest eigenvalue of the
+// mean of the projectors (I - d_i d_i^T): near 0 where the axes are nearly
+// parallel and the point is poorly defined along them. Needs a trajectory.
+struct AxesMeet {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  double min_eigenvalue = 0.0;
+};
+AxesMeet where_axes_meet(const Trajectory& trajectory);
+
 // From the trajectory; an empty trajectory gives no region.
 Region object_region(const Trajectory& trajectory, double radius_factor);
 

@@ -143,7 +143,8 @@ Reconstruction reconstruct(py::handle scan_arg, py::handle output, py::object pr
   Guarded guard(std::move(progress));
   Reconstruction r;
   const nlohmann::json report = run_on(*scan, guard, [&](io::FrameSource& src) {
-    if (settings.pipeline == "hifi") {
+    const commands::ModeDecision mode = commands::decide_mode(settings, src);
+    if (settings.pipeline == "hifi" && mode.mode == segment::ScanMode::kStationary) {
       hifi::HifiResult h = hifi::reconstruct(src, settings.hifi_options(&src), out.path,
                                              [&](std::string_view stage, std::size_t done,
                                                  std::optional<std::size_t> n) { guard.progress(stage, done, n); });
@@ -154,8 +155,8 @@ Reconstruction reconstruct(py::handle scan_arg, py::handle output, py::object pr
     }
     const pipeline::ReconstructOptions o = settings.fast_options(&src);
     const std::optional<std::size_t> total = o.max_frames ? std::optional(o.max_frames) : src.frame_count();
-    pipeline::ReconstructResult f = pipeline::reconstruct(
-        src, o, out.path,
+    pipeline::ReconstructResult f = commands::reconstruct_fast(
+        settings, src, mode, out.path,
         [&](const tracking::FrameReport&, std::size_t done) { guard.progress("frames", done, total); });
     r.status = pipeline::to_string(f.status);
     r.trajectory = std::make_shared<TrajectoryData>(TrajectoryData{std::move(f.trajectory)});

@@ -5,7 +5,7 @@ target_compile_definitions(objscan_testing PRIVATE OBJSCAN_SOURCE_DIR_DEFAULT="$
   OBJSCAN_BINARY_DEFAULT="$<TARGET_FILE:objscan>")
 
 # Tests mirror src/objscan/<layer> (CLI tests sit with the layer they exercise).
-foreach(layer core io synth eval registration posegraph scene tsdf odometry tracking pipeline hifi dataset capture inspect site commands)
+foreach(layer core io synth segment eval registration posegraph scene tsdf odometry tracking pipeline hifi dataset capture inspect site commands)
   add_subdirectory(${layer})
 endforeach()
 # The Python module (python/), when it is built.

@@ -8,7 +8,7 @@ add_executable(objscan
   record.cpp)
 target_include_directories(objscan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(objscan PRIVATE
-  objscan::core objscan::io objscan::synth objscan::eval objscan::tsdf objscan::pipeline objscan::hifi objscan::dataset objscan::inspect objscan::site
+  objscan::core objscan::io objscan::synth objscan::segment objscan::eval objscan::tsdf objscan::pipeline objscan::hifi objscan::dataset objscan::inspect objscan::site
   objscan::capture
   objscan::commands
   CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

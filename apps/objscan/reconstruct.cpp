@@ -91,18 +91,25 @@ void run(const ReconstructArgs& a) {
   // Bad options are reported before the scan is read.
   a.settings.check();
   const auto src = io::open_frame_source(a.scan, so);
-  if (a.settings.pipeline == "hifi") {
+  const commands::ModeDecision mode = commands::decide_mode(a.settings, *src);
+  const bool handheld = mode.mode == segment::ScanMode::kHandheld;
+  if (!a.json && !a.json_progress && a.settings.mode == "auto")
+    fmt::print("mode: {} ({})\n", segment::to_string(mode.mode), mode.report["evidence"]["reason"].get<std::string>());
+  if (a.settings.pipeline == "hifi" && handheld && !a.json)
+    fmt::print(
+        "--pipeline hifi is for a camera moving around the object: a handheld scan takes the handheld pipeline\n");
+  if (a.settings.pipeline == "hifi" && !handheld) {
     if (auto lost = run_hifi(*src, a.output, a.settings.hifi_options(src.get()), a.json))
       throw ExitWith{kExitLost, *lost};
     return;
   }
-  const pipeline::ReconstructOptions options = a.settings.fast_options(src.get());
-  const auto total = options.max_frames ? std::optional<std::size_t>(options.max_frames) : src->frame_count();
+  const std::size_t max_frames = a.settings.max_frames;
+  const auto total = max_frames ? std::optional<std::size_t>(max_frames) : src->frame_count();
   Progress progress("frames", total);
   if (a.json_progress) progress.set_enabled(false);
   JsonProgress json_progress(a.json_progress, total);
-  const pipeline::ReconstructResult r =
-      pipeline::reconstruct(*src, options, a.output, [&](const tracking::FrameReport& f, std::size_t done) {
+  const pipeline::ReconstructResult r = commands::reconstruct_fast(
+      a.settings, *src, mode, a.output, [&](const tracking::FrameReport& f, std::size_t done) {
         progress.update(done, tracking::to_string(f.state));
         json_progress.update(done, tracking::to_string(f.state));
       });

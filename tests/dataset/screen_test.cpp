@@ -1,5 +1,6 @@
 #include "objscan/dataset/screen.h"
 
+#include <cstdlib>
 #include <fstream>
 
 #include "dataset_testing.h"
@@ -12,6 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::ScanSpec;
+using json = nlohmann::json;
 
 ScreenOptions small_scans() {
   ScreenOptions o;
@@ -107,6 +109,33 @@ TEST(DatasetScreen, CatalogRecordsReasonsFactsAndDuplicates) {
   EXPECT_EQ(again.screened, 3u);
   EXPECT_TRUE(c.screening().at("b").passed);
   EXPECT_FALSE(c.screening().at("a-copy").passed);
+}
+
+// The public metadata has no mode for most scans: screening fills it in
+// with reconstruct's detector, and keeps a mode given by hand.
+TEST(DatasetScreen, FillsTheUnknownModeWithTheDetectors) {
+  const auto dir = objscan::testing::make_temp_dir("screen_mode");
+  const std::string bin = testing::objscan_binary();
+  for (const std::string args : {"--path handheld --scene toy", "--path orbit --scene tabletop"}) {
+    const std::string name = args.find("handheld") != std::string::npos ? "hand" : "orbit";
+    const std::string cmd = bin + " synth " + args + " --frames 130 --width 160 --height 120 -o " +
+                            (dir / (name + ".zip")).string() + " > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  fs::copy_file(dir / "orbit.zip", dir / "given.zip");
+  auto c = Catalog::create(dir / "ds");
+  AddOptions add;
+  add.read_facts = false;
+  for (const char* name : {"hand.zip", "orbit.zip"}) add_local_scan(c, dir / name, add);
+  add.mode = ScanMode::handheld;  // said by hand (wrongly): screening keeps it
+  add_local_scan(c, dir / "given.zip", add);
+  screen_catalog(c, {}, small_scans(), 1, false);
+  EXPECT_EQ(c.find_scan("hand")->mode, ScanMode::handheld);
+  EXPECT_EQ(c.find_scan("orbit")->mode, ScanMode::stationary);
+  EXPECT_EQ(c.find_scan("given")->mode, ScanMode::handheld);
+  const json m = json::parse(c.screening().at("hand").measures_json);
+  EXPECT_EQ(m["mode"], "handheld");
+  EXPECT_GT(m["mode_static_share"].get<double>(), 0.5);
 }
 
 TEST(DatasetFacts, AddReadsTheScanLikeInfo) {

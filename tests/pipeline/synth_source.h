@@ -6,6 +6,7 @@
 #include <string>
 
 #include "objscan/io/frame_source.h"
+#include "objscan/synth/handheld.h"
 #include "objscan/synth/path.h"
 #include "objscan/synth/scenes.h"
 #include "objscan/synth/sequence.h"
@@ -44,6 +45,44 @@ class SynthSource : public io::FrameSource {
   std::string message_;
   std::size_t next_ = 0;
   synth::RenderBuffers scratch_;
+};
+
+// A handheld scan rendered in process (synth/handheld.h): frames in order,
+// seek jumps; labels() are the last frame's true PixelLabels.
+class HandheldSource : public io::FrameSource {
+ public:
+  HandheldSource(const std::string& object, const synth::HandheldOptions& o, double scale = 0.5,
+                 const synth::NoiseOptions& noise = synth::NoiseOptions::carmine())
+      : sequence_(object, PinholeCamera::primesense().scaled(scale), o, noise), path_("synth:handheld/" + object) {}
+
+  std::string_view format_name() const override { return "synth"; }
+  const std::filesystem::path& path() const override { return path_; }
+  const PinholeCamera& camera() const override { return sequence_.camera(); }
+  const std::string& camera_origin() const override { return origin_; }
+  double depth_scale_per_m() const override { return 1000.0; }
+  std::optional<std::size_t> frame_count() const override { return sequence_.size(); }
+  bool has_timestamps() const override { return true; }
+  bool has_ground_truth() const override { return true; }
+  io::FrameStatus next(RgbdFrame& frame) override {
+    if (next_ >= sequence_.size()) return io::FrameStatus::kEnd;
+    sequence_.render(next_++, frame, scratch_, &labels_);
+    return io::FrameStatus::kOk;
+  }
+  const std::string& message() const override { return message_; }
+  void reset() override { next_ = 0; }
+  void seek(std::size_t position) override { next_ = position; }
+
+  const synth::HandheldSequence& sequence() const { return sequence_; }
+  const ImageU8& labels() const { return labels_; }
+
+ private:
+  synth::HandheldSequence sequence_;
+  std::filesystem::path path_;
+  std::string origin_ = "synth";
+  std::string message_;
+  std::size_t next_ = 0;
+  synth::RenderBuffers scratch_;
+  ImageU8 labels_;
 };
 
 // A source whose frames [blank_begin, blank_end) have no depth (a covered

@@ -8,4 +8,4 @@ objscan_library(dataset
     redwood_import.cpp report.cpp schema.cpp slurm.cpp sqlite.cpp stats.cpp util.cpp worker.cpp
     facts.cpp screen.cpp
   PUBLIC_DEPS objscan::core SQLite::SQLite3 nlohmann_json::nlohmann_json
-  PRIVATE_DEPS objscan::io CURL::libcurl PkgConfig::LIBZIP)
+  PRIVATE_DEPS objscan::io objscan::segment CURL::libcurl PkgConfig::LIBZIP)

@@ -12,6 +12,7 @@
 #include "objscan/core/error.h"
 #include "objscan/dataset/util.h"
 #include "objscan/io/frame_source.h"
+#include "objscan/segment/mode.h"
 
 namespace objscan::dataset {
 
@@ -39,12 +40,21 @@ json ScreenOptions::to_json() const {
 }
 
 json ScreenMeasures::to_json() const {
-  return {{"frames", frames},           {"bad_frames", bad_frames},
-          {"has_timestamps", has_timestamps}, {"duration_s", duration_s},
-          {"median_interval_s", median_interval_s}, {"mean_valid_depth", mean_valid_depth},
-          {"missing_numbers", missing_numbers}, {"time_gap_drops", time_gap_drops},
-          {"out_of_order", out_of_order}, {"pairs", pairs}, {"fast_pairs", fast_pairs},
-          {"width", width}, {"height", height}};
+  return {{"frames", frames},
+          {"bad_frames", bad_frames},
+          {"has_timestamps", has_timestamps},
+          {"duration_s", duration_s},
+          {"median_interval_s", median_interval_s},
+          {"mean_valid_depth", mean_valid_depth},
+          {"missing_numbers", missing_numbers},
+          {"time_gap_drops", time_gap_drops},
+          {"out_of_order", out_of_order},
+          {"pairs", pairs},
+          {"fast_pairs", fast_pairs},
+          {"width", width},
+          {"height", height},
+          {"mode", mode},
+          {"mode_static_share", mode_static_share}};
 }
 
 std::string reason_kind(const std::string& reason) { return reason.substr(0, reason.find(':')); }
@@ -185,6 +195,9 @@ ScreenRecord screen_scan(const fs::path& path, const ScreenOptions& o, ScreenMea
   try {
     const auto source = open_for_screening(path);
     measure(*source, o, m);
+    const segment::ModeEvidence mode = segment::detect_mode(*source);
+    m.mode = mode.decided ? segment::to_string(mode.mode) : "";
+    m.mode_static_share = mode.least_static_share;
     rec.reasons = judge(m, o);
   } catch (const Error& e) {
     rec.reasons = {fmt::format("unreadable: {}", e.what())};
@@ -208,6 +221,8 @@ void store_facts(Catalog& c, ScanRecord s, const ScreenRecord& r, const std::str
     s.height = m.value("height", 0);
   }
   if (!hash.empty()) s.content_hash = hash;
+  if (s.mode == ScanMode::unknown && !m.value("mode", std::string()).empty())
+    s.mode = parse_mode(m.value("mode", std::string()));  // the detector's; a mode given by hand stays
   std::error_code ec;
   if (s.path && fs::exists(*s.path, ec)) s.size_bytes = static_cast<std::int64_t>(disk_size(*s.path));
   c.put_scan(s);

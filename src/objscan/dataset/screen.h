@@ -4,6 +4,9 @@
 // frames out of order (timestamps going back), too fast motion (too many
 // consecutive frame pairs whose depth changes a lot), unreadable frames, or
 // the same content as another scan (content hash). Each flag is a reason.
+// Screening also tells stationary from handheld scans (segment/mode.h, the
+// detector reconstruct --mode auto uses) and fills the catalog's mode where
+// it is unknown (the public metadata does not say).
 #pragma once
 
 #include <atomic>
@@ -50,6 +53,10 @@ struct ScreenMeasures {
   std::size_t out_of_order = 0;
   std::size_t pairs = 0, fast_pairs = 0;
   int width = 0, height = 0;
+  // The scan's mode as segment::detect_mode decides it from the first
+  // seconds ("stationary" / "handheld"; "" if unreadable), and its measure.
+  std::string mode;
+  double mode_static_share = 0.0;
   std::size_t dropped() const { return std::max(missing_numbers, time_gap_drops); }
   nlohmann::json to_json() const;
 };

@@ -76,6 +76,7 @@ void read_png_u16(const std::filesystem::path& path, ImageU16& out);
 void read_color_image(const std::filesystem::path& path, ImageRgb8& out);
 void write_png_u16(const std::filesystem::path& path, const ImageU16& image,
                    const PngEncodeOptions& options = {});
+void write_png_u8(const std::filesystem::path& path, const ImageU8& image, const PngEncodeOptions& options = {});
 void write_png_rgb(const std::filesystem::path& path, const ImageRgb8& image,
                    const PngEncodeOptions& options = {});
 void write_jpeg(const std::filesystem::path& path, const ImageRgb8& image,

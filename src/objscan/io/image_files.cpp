@@ -86,6 +86,12 @@ void write_png_u16(const std::filesystem::path& path, const ImageU16& image,
   write_bytes(path, bytes);
 }
 
+void write_png_u8(const std::filesystem::path& path, const ImageU8& image, const PngEncodeOptions& options) {
+  Bytes bytes;
+  encode_png_u8(image, bytes, options);
+  write_bytes(path, bytes);
+}
+
 void write_png_rgb(const std::filesystem::path& path, const ImageRgb8& image,
                    const PngEncodeOptions& options) {
   Bytes bytes;

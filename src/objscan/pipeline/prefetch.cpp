@@ -5,8 +5,9 @@
 
 namespace objscan::pipeline {
 
-FramePrefetcher::FramePrefetcher(io::FrameSource& source, std::size_t max_frames, bool threaded, std::size_t depth)
-    : source_(source), max_frames_(max_frames), threaded_(threaded), slots_(depth < 1 ? 1 : depth) {
+FramePrefetcher::FramePrefetcher(io::FrameSource& source, std::size_t max_frames, bool threaded, std::size_t depth,
+                                 FrameFilter* filter)
+    : source_(source), filter_(filter), max_frames_(max_frames), threaded_(threaded), slots_(depth < 1 ? 1 : depth) {
   if (threaded_) thread_ = std::thread([this] { reader_loop(); });
 }
 
@@ -27,6 +28,11 @@ FetchedFrame FramePrefetcher::read_one(RgbdFrame& frame) {
   info.status = source_.next(frame);
   info.decode_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (info.status == io::FrameStatus::kBadFrame) info.message = source_.message();
+  if (info.status == io::FrameStatus::kOk && filter_) {
+    const auto t1 = std::chrono::steady_clock::now();
+    filter_->apply(frame);
+    info.filter_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+  }
   if (info.status != io::FrameStatus::kEnd) ++read_;
   return info;
 }

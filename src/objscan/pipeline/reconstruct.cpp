@@ -26,7 +26,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 // Per-frame stage times, to be reduced to medians.
 struct StageSamples {
-  std::vector<double> read, decode, preprocess, prepare, odometry, integrate, raycast, frame;
+  std::vector<double> read, decode, segment, preprocess, prepare, odometry, integrate, raycast, frame;
 
   void add_tracked(const tracking::StageTimes& t) {
     preprocess.push_back(t.preprocess_ms);
@@ -36,16 +36,16 @@ struct StageSamples {
     raycast.push_back(t.raycast_ms);
   }
   StageMedians medians() {
-    return {median(read),     median(decode),    median(preprocess), median(prepare),
-            median(odometry), median(integrate), median(raycast),    median(frame)};
+    return {median(read),     median(decode),    median(segment), median(preprocess), median(prepare),
+            median(odometry), median(integrate), median(raycast), median(frame)};
   }
 };
 
 // Runs the tracker over the frames until the end or loss.
 void track_all(io::FrameSource& source, const ReconstructOptions& options, tracking::Tracker& tracker,
                const FrameCallback& on_frame, ReconstructResult& r, StageSamples& s, std::vector<Rejection>& rej,
-               std::string& frame_log) {
-  FramePrefetcher frames(source, options.max_frames, options.prefetch);
+               std::string& frame_log, FrameFilter* filter) {
+  FramePrefetcher frames(source, options.max_frames, options.prefetch, 3, filter);
   RgbdFrame frame;
   const bool stamped = source.has_timestamps();
   for (;;) {
@@ -57,6 +57,7 @@ void track_all(io::FrameSource& source, const ReconstructOptions& options, track
       break;
     }
     s.decode.push_back(f.decode_ms);
+    if (filter && f.status == io::FrameStatus::kOk) s.segment.push_back(f.filter_ms);
     ++r.frames_read;
     if (f.status == io::FrameStatus::kBadFrame) {
       ++r.frames_unreadable;
@@ -127,7 +128,7 @@ void create_output_folder(const fs::path& outdir) {
 }
 
 ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions& options, const fs::path& outdir,
-                              const FrameCallback& on_frame) {
+                              const FrameCallback& on_frame, FrameFilter* filter) {
   options.check();
   const ThreadLimit limit(options.threads);
   create_output_folder(outdir);
@@ -139,7 +140,7 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   std::vector<Rejection> rejections;
   std::string frame_log = tracking::frame_log_header();
   const auto t_loop = Clock::now();
-  track_all(source, o, tracker, on_frame, r, samples, rejections, frame_log);
+  track_all(source, o, tracker, on_frame, r, samples, rejections, frame_log, filter);
   r.loop_s = ms_since(t_loop) / 1e3;
   require(r.frames_read > r.frames_unreadable, "{}: no readable frame ({} unreadable)", source.path().string(),
           r.frames_unreadable);
@@ -179,6 +180,8 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
     remove_stale(mesh_path);
   }
   r.report = make_report(source, o, r, rejections);
+  if (filter) r.report["segmentation"] = filter->report();
+  r.report.update(options.report_extra);
   write_file_atomic(outdir / "report.json", r.report.dump(2) + "\n");
   return r;
 }

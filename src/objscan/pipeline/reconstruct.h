@@ -31,6 +31,7 @@
 
 #include "objscan/core/trajectory.h"
 #include "objscan/io/frame_source.h"
+#include "objscan/pipeline/prefetch.h"
 #include "objscan/tracking/tracker.h"
 
 namespace objscan::pipeline {
@@ -60,6 +61,8 @@ struct ReconstructOptions {
   // that mesh and trajectory are in the ground truth's world frame (for
   // evaluation against a reference model); otherwise the world is the first camera.
   bool anchor_to_ground_truth = false;
+  // Merged into report.json (the mode decision of a handheld scan).
+  nlohmann::json report_extra = nlohmann::json::object();
 
   // Throws InvalidArgument naming the field (tracker options included).
   void check() const;
@@ -69,6 +72,7 @@ struct ReconstructOptions {
 struct StageMedians {
   double read_ms = 0.0;        // waiting for the next decoded frame (decode itself if not prefetched)
   double decode_ms = 0.0;      // the reader's FrameSource::next (overlapped when prefetched)
+  double segment_ms = 0.0;     // the reader's FrameFilter (handheld: segmentation), where there is one
   double preprocess_ms = 0.0;
   double prepare_ms = 0.0;
   double odometry_ms = 0.0;
@@ -119,7 +123,10 @@ const char* mesh_file_name(bool whole);
 
 // Reconstructs `source` into outdir (created if missing). Throws for bad
 // options and unreadable input; tracking loss is a result, not an error.
+// A filter changes each frame before tracking (prefetch.h); its report()
+// is report.json's "segmentation".
 ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions& options,
-                              const std::filesystem::path& outdir, const FrameCallback& on_frame = {});
+                              const std::filesystem::path& outdir, const FrameCallback& on_frame = {},
+                              FrameFilter* filter = nullptr);
 
 }  // namespace objscan::pipeline

@@ -206,6 +206,8 @@ Primitive::Primitive(Shape shape, const Pose& world_from_local, const Eigen::Vec
   texture.check();
 }
 
+Primitive Primitive::moved(const Pose& T) const { return {shape_, T * world_from_local_, size_, texture_}; }
+
 Primitive Primitive::plane(const Pose& world_from_local, const Texture& texture) {
   return {Shape::kPlane, world_from_local, Eigen::Vector3d::Ones(), texture};
 }

@@ -37,6 +37,10 @@ class Primitive {
   static Primitive cylinder(const Pose& world_from_local, double radius_m, double half_height_m,
                             const Texture& texture);
 
+  // The same solid moved rigidly: world_from_local becomes T * world_from_local
+  // (its texture moves with it).
+  Primitive moved(const Pose& T) const;
+
   Shape shape() const { return shape_; }
   const Pose& world_from_local() const { return world_from_local_; }
   const Pose& local_from_world() const { return local_from_world_; }

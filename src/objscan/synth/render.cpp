@@ -35,6 +35,7 @@ void render_pixel(const RowContext& c, int x, int y) {
     c.out.depth_m(x, y) = 0.0f;
     c.out.color(x, y) = c.options.background;
     c.out.cos_incidence(x, y) = 0.0f;
+    c.out.primitive(x, y) = -1;
     if (c.projector_in_world) c.out.projector_lit(x, y) = 0;
     return;
   }
@@ -43,6 +44,7 @@ void render_pixel(const RowContext& c, int x, int y) {
   const double cos_incidence = std::abs(hit->normal_in_world.dot(dir));
   c.out.depth_m(x, y) = static_cast<float>(depth);
   c.out.cos_incidence(x, y) = static_cast<float>(cos_incidence);
+  c.out.primitive(x, y) = hit->primitive;
   Eigen::Vector3f rgb =
       c.scene.albedo_of(hit->primitive, p, pixel_footprint_m(c.camera, hit->t, cos_incidence));
   if (c.options.shading) rgb = c.scene.shade(rgb, hit->normal_in_world);
@@ -78,6 +80,7 @@ void render_exact(const Scene& scene, const PinholeCamera& camera, const Pose& w
   out.depth_m.resize(camera.width, camera.height);
   out.color.resize(camera.width, camera.height);
   out.cos_incidence.resize(camera.width, camera.height);
+  out.primitive.resize(camera.width, camera.height);
   std::optional<Eigen::Vector3d> projector_in_world;
   if (projector_in_camera) {
     out.projector_lit.resize(camera.width, camera.height);

@@ -3,6 +3,7 @@
 // does not depend on the thread count.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 
 #include <Eigen/Core>
@@ -28,6 +29,7 @@ struct RenderBuffers {
   ImageRgb8 color;           // shaded albedo filtered to the pixel footprint, rounded to 8 bits
   ImageF cos_incidence;      // |n . ray| at the hit in [0, 1]; 0 where no hit
   ImageU8 projector_lit;     // 1 where the projector sees the point (empty unless requested)
+  Image<std::int32_t> primitive;  // index of the primitive hit (Scene::primitives()); -1 where no hit
 };
 
 // Renders the view from world_from_camera into out (buffers are reused).

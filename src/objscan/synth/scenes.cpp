@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "objscan/core/error.h"
+#include "objscan/synth/handheld.h"
 
 namespace objscan::synth {
 
@@ -190,7 +191,9 @@ Scene hanging_object(const std::string& name, bool textured) {
 }  // namespace
 
 std::vector<std::string> scene_names() {
-  return {"tabletop", "textureless", "floor", "wall", "object", "object-textureless"};
+  std::vector<std::string> names = {"tabletop", "textureless", "floor", "wall", "object", "object-textureless"};
+  for (const std::string& n : handheld_object_names()) names.push_back(n);
+  return names;
 }
 
 Scene make_scene(const std::string& name) {
@@ -200,6 +203,12 @@ Scene make_scene(const std::string& name) {
   if (name == "wall") return wall();
   if (name == "object") return hanging_object(name, true);
   if (name == "object-textureless") return hanging_object(name, false);
+  for (const std::string& n : handheld_object_names())
+    if (name == n) {  // a handheld scan's object alone, in its own frame
+      Scene s(name, Vector3d::Zero());
+      s.add_composite(handheld_object(name));
+      return s;
+    }
   throw InvalidArgument(
       fmt::format("unknown synth scene '{}' (known: {})", name, fmt::join(scene_names(), ", ")));
 }

@@ -23,6 +23,9 @@
 //                image and the ceiling lies beyond a 3 m depth range.
 //                center() = (0, 0, 1.5).
 //   object-textureless  the same with one flat colour per part.
+//   mug, bottle, toy  the objects of handheld scans (handheld.h) alone, in
+//                their own frames (centre() = the origin): the reference
+//                surfaces of "synth:mug" etc.
 #pragma once
 
 #include <string>

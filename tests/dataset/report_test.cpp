@@ -33,6 +33,9 @@ struct ReportFixture {
     ScanRecord s;
     s.id = id;
     if (cat) s.category = cat;
+    // Scans 1-3 stationary, 6 handheld, the rest unknown.
+    if (std::string(id) <= "3") s.mode = ScanMode::stationary;
+    if (std::string(id) == "6") s.mode = ScanMode::handheld;
     c->put_scan(s);
     ResultRecord r;
     r.run_id = run.id;
@@ -76,6 +79,19 @@ TEST(DatasetReport, TableOnePerCategoryWithTotalsAndReasons) {
   EXPECT_EQ(j["categories"].size(), 4u);
   const std::string html = format_report(r, ReportFormat::html);
   EXPECT_THAT(html, ::testing::HasSubstr("<td>car</td><td>4</td><td>2</td><td>50.0%</td>"));
+  // The same counts by mode.
+  ASSERT_EQ(r.modes.size(), 3u);
+  EXPECT_EQ(r.modes[0].category, "stationary");
+  EXPECT_EQ(r.modes[0].sequences, 3);
+  EXPECT_EQ(r.modes[0].reconstructed, 2);
+  EXPECT_EQ(r.modes[1].category, "handheld");
+  EXPECT_EQ(r.modes[1].reconstructed, 1);
+  EXPECT_EQ(r.modes[2].category, "unknown");
+  EXPECT_EQ(r.modes[2].sequences, 4);
+  EXPECT_THAT(md, ::testing::HasSubstr("| stationary | 3 | 2 | 66.7% | 1 | 0 | 0 |"));
+  EXPECT_THAT(md, ::testing::HasSubstr("| handheld | 1 | 1 | 100.0% |"));
+  EXPECT_EQ(j["modes"][1]["mode"], "handheld");
+  EXPECT_THAT(html, ::testing::HasSubstr("<td>handheld</td><td>1</td><td>1</td><td>100.0%</td>"));
   EXPECT_THROW(parse_report_format("pdf"), InvalidArgument);
   EXPECT_THROW(make_report(*f.c, "nope"), InvalidArgument);
 }

@@ -52,6 +52,22 @@ WHERE r.run_id = ? GROUP BY 1, 2, 3)");
   return out;
 }
 
+std::vector<ReportRow> modes(Catalog& c, std::int64_t run_id) {
+  sql::Stmt st(c.db(), R"(
+SELECT s.mode, r.status, r.verdict, count(*) FROM results r JOIN scans s ON s.id = r.scan_id
+WHERE r.run_id = ? GROUP BY 1, 2, 3)");
+  st.bind(1, run_id);
+  std::vector<ReportRow> out{ReportRow{"stationary"}, ReportRow{"handheld"}, ReportRow{"unknown"}};
+  while (st.step()) {
+    const std::string mode = st.text(0);
+    auto it = std::find_if(out.begin(), out.end(), [&](const ReportRow& r) { return r.category == mode; });
+    if (it == out.end()) it = out.end() - 1;  // not a known mode: unknown
+    add(*it, st.text(1), st.opt_text(2), st.i64(3));
+  }
+  std::erase_if(out, [](const ReportRow& r) { return r.sequences == 0; });
+  return out;
+}
+
 std::vector<FailureReason> failures(Catalog& c, std::int64_t run_id) {
   sql::Stmt st(c.db(), R"(
 SELECT status, CASE WHEN instr(reason, char(10)) > 0 THEN substr(reason, 1, instr(reason, char(10)) - 1)
@@ -119,6 +135,13 @@ std::string markdown(const RunReport& r) {
   for (const auto& row : r.rows) line(row, false);
   line(r.total, true);
   if (const std::string note = inspection_note(r); !note.empty()) out += "\n" + note + "\n";
+  if (!r.modes.empty()) {
+    out +=
+        "\n| mode | sequences | reconstructed | success rate | lost | failed | rejected | selected | selection rate "
+        "|\n";
+    out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& row : r.modes) line(row, false);
+  }
   if (!r.failures.empty()) {
     out += "\n| status | reason | scans |\n|---|---|---:|\n";
     for (const auto& f : r.failures) out += fmt::format("| {} | {} | {} |\n", f.status, md_cell(f.reason), f.count);
@@ -157,6 +180,13 @@ std::string json_text(const RunReport& r) {
                       {"total", row_json(r.total)}};
   auto& cats = j["categories"] = nlohmann::json::array();
   for (const auto& row : r.rows) cats.push_back(row_json(row));
+  auto& modes = j["modes"] = nlohmann::json::array();
+  for (const auto& row : r.modes) {
+    nlohmann::json m = row_json(row);
+    m["mode"] = m["category"];
+    m.erase("category");
+    modes.push_back(m);
+  }
   auto& fails = j["failures"] = nlohmann::json::array();
   for (const auto& f : r.failures) fails.push_back({{"status", f.status}, {"reason", f.reason}, {"count", f.count}});
   return j.dump(2) + "\n";
@@ -179,6 +209,14 @@ std::string html(const RunReport& r) {
   for (const auto& row : r.rows) line(row, "td");
   line(r.total, "th");
   out += "</table>\n";
+  if (!r.modes.empty()) {
+    out +=
+        "<h2>By mode</h2>\n<table border=\"1\">\n<tr><th>mode</th><th>sequences</th><th>reconstructed</th>"
+        "<th>success rate</th><th>lost</th><th>failed</th><th>rejected</th><th>selected</th><th>selection rate</th>"
+        "</tr>\n";
+    for (const auto& row : r.modes) line(row, "td");
+    out += "</table>\n";
+  }
   if (const std::string note = inspection_note(r); !note.empty()) out += "<p>" + html_escape(note) + "</p>\n";
   if (!r.failures.empty()) {
     out += "<h2>Failure reasons</h2>\n<table border=\"1\">\n<tr><th>status</th><th>reason</th><th>scans</th></tr>\n";
@@ -195,6 +233,7 @@ RunReport make_report(Catalog& catalog, const std::string& run) {
   RunReport r;
   r.run = catalog.require_run(run);
   r.rows = rows(catalog, r.run.id, r.total);
+  r.modes = modes(catalog, r.run.id);
   r.failures = failures(catalog, r.run.id);
   return r;
 }

@@ -2,7 +2,10 @@
 // reconstructed (status success) and the success rate, those selected (the
 // reconstructions objscan inspect accepted: what the paper's authors chose
 // by eye, "812 reconstructed models were qualitatively inspected ... 398
-// models passed"), with totals, and the failure reasons counted.
+// models passed"), with totals, and the failure reasons counted; the same
+// counts by the scans' mode (stationary / handheld / unknown: the paper
+// splits its figures so; screening fills the mode in, segment/mode.h).
+// The CSV holds the category table only.
 #pragma once
 
 #include <cstdint>
@@ -40,6 +43,7 @@ struct RunReport {
   RunRecord run;
   std::vector<ReportRow> rows;   // largest first, ties by name
   ReportRow total;
+  std::vector<ReportRow> modes;  // category = "stationary", "handheld", "unknown" (those with sequences), in that order
   std::vector<FailureReason> failures;  // most frequent first
 };
 

@@ -55,11 +55,7 @@ std::vector<Region> label_regions(const ImageU8& mask, const ImageF& depth_m, do
   const int w = mask.width(), h = mask.height();
   labels.resize(w, h);
   std::vector<int> parent(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  const auto connects = [&](float a, float b) {
-    if (a <= 0.0f || b <= 0.0f) return false;
-    const float limit = std::max(static_cast<float>(jump_min_m), static_cast<float>(jump_ratio) * std::min(a, b));
-    return std::abs(a - b) < limit;
-  };
+  const auto connects = [&](float a, float b) { return depth_connected(a, b, jump_min_m, jump_ratio); };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const int i = y * w + x;

@@ -85,10 +85,8 @@ void Segmenter::train_hand_colors(const RgbdFrame& frame) {
     const float z = frame.depth_m(x, y);
     const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
     for (int k = 0; k < 4; ++k) {
-      if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h || !fg_(nx[k], ny[k]) || steps_(nx[k], ny[k]) >= 0)
-        continue;
-      const float zn = frame.depth_m(nx[k], ny[k]);
-      if (std::abs(zn - z) >= std::max(static_cast<float>(kJumpMinM), static_cast<float>(kJumpRatio) * std::min(z, zn)))
+      if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h || !fg_(nx[k], ny[k]) || steps_(nx[k], ny[k]) >= 0 ||
+          !depth_connected(z, frame.depth_m(nx[k], ny[k]), kJumpMinM, kJumpRatio))
         continue;
       steps_(nx[k], ny[k]) = d + 1;
       queue.push_back(ny[k] * w + nx[k]);

@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 
 #include "objscan/core/error.h"
+#include "objscan/synth/path.h"
 #include "objscan/synth/random.h"
 
 namespace objscan::synth {
@@ -138,15 +139,7 @@ HandheldSequence::HandheldSequence(const std::string& object, const PinholeCamer
   camera_.check();
   options_.check();
   noise_.check();
-  world_from_camera_ = Pose::Identity();
-  {
-    const Vector3d z = (kObjectCenter - kEye).normalized();
-    const Vector3d x = z.cross(Vector3d::UnitZ()).normalized();
-    world_from_camera_.linear().col(0) = x;
-    world_from_camera_.linear().col(1) = z.cross(x);
-    world_from_camera_.linear().col(2) = z;
-    world_from_camera_.translation() = kEye;
-  }
+  world_from_camera_ = look_at(kEye, kObjectCenter);
   // The object's motion: constant angular speed about an axis tipping from
   // vertical to the camera's x axis, wobbling; a slow drift of its centre.
   std::mt19937_64 rng(hash_combine(options_.seed, 0x68616e64ULL));

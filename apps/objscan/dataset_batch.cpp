@@ -90,6 +90,13 @@ void add_batch(CLI::App& parent) {
   sub->add_flag("--no-inspect", a->no_inspect, "do not inspect the reconstructions");
   sub->add_option("--out", a->out, "output folder of the run (default: <dataset>/runs/<run>)");
   sub->add_option("--timeout", b.timeout_s, "kill a job after this many seconds (0 = never)")->capture_default_str();
+  sub->add_option("--memory-limit", b.memory_limit_mib,
+                  "a job's memory (address space), MiB: beyond it the job fails as out of memory (0 = none)")
+      ->capture_default_str();
+  sub->add_option("--min-free", b.min_free_mib,
+                  "MiB the output folder keeps free: below it the batch stops, recording nothing for the job "
+                  "that ran short")
+      ->capture_default_str();
   sub->add_flag("--retry-lost", b.retry_lost, "also rerun scans that lost tracking");
   sub->add_flag("--include-rejected", b.include_rejected, "also run scans that screening rejected");
   sub->add_flag("--skip-missing", b.skip_missing, "skip scans without local data instead of failing");

@@ -1,4 +1,4 @@
-// objscan dataset init | import-redwood | add | set | list | runs | stats
+// objscan dataset init | import-redwood | add | set | list | runs | stats | check
 #include <filesystem>
 #include <memory>
 
@@ -9,10 +9,12 @@
 #include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
 #include "objscan/dataset/catalog.h"
+#include "objscan/dataset/check.h"
 #include "objscan/dataset/facts.h"
 #include "objscan/dataset/redwood_import.h"
 #include "objscan/dataset/schema.h"
 #include "objscan/dataset/stats.h"
+#include "subcommands.h"
 
 namespace objscan::cli::dataset_cli {
 
@@ -195,9 +197,44 @@ void add_stats(CLI::App& parent) {
   });
 }
 
+json check_json(const ds::CatalogCheck& k) {
+  return {{"file", k.file.string()}, {"sound", k.sound()}, {"damage", k.damage},
+          {"schema_version", k.schema_version}, {"scans", k.scans}, {"scans_with_data", k.scans_with_data},
+          {"scans_data_missing", k.scans_data_missing}, {"results", k.results},
+          {"results_folder_missing", k.results_folder_missing}, {"examples", k.examples}};
+}
+
+void add_check(CLI::App& parent) {
+  auto* sub = parent.add_subcommand("check", "check that the catalog file is sound and matches the files it lists");
+  auto dir = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  add_dataset_option(*sub, *dir);
+  sub->add_flag("--json", *as_json, "print the findings as JSON");
+  sub->callback([dir, as_json] {
+    const ds::CatalogCheck k = ds::check_catalog(*dir);
+    if (*as_json) {
+      fmt::print("{}\n", check_json(k).dump(2));
+    } else if (k.sound()) {
+      fmt::print("{}: sound (schema v{}): {} scans ({} with local data, {} of them missing), {} results ({} "
+                 "folders missing)\n",
+                 k.file.string(), k.schema_version, k.scans, k.scans_with_data, k.scans_data_missing, k.results,
+                 k.results_folder_missing);
+      for (const auto& e : k.examples) fmt::print("  {}\n", e);
+    }
+    if (!k.sound()) {
+      if (!*as_json)
+        for (const auto& d : k.damage) fmt::print("  damaged: {}\n", d);
+      throw ExitWith{1, fmt::format("error: {}: the catalog is damaged ({} of SQLite's findings above); restore "
+                                    "it from a copy",
+                                    k.file.string(), k.damage.size())};
+    }
+  });
+}
+
 }  // namespace
 
 void add_catalog_commands(CLI::App& dataset) {
+  add_check(dataset);
   add_init(dataset);
   add_import(dataset);
   add_add(dataset);

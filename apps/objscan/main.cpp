@@ -1,8 +1,10 @@
 // objscan: one binary, one subcommand per file (see subcommands.cpp).
 // Errors become one line on stderr and a non-zero exit code:
 //   1 = bad input or failure, 2 = bad command line, other = ExitWith.
+
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include <fmt/format.h>
 
@@ -27,6 +29,10 @@ int main(int argc, char** argv) {
     return e.code;
   } catch (const objscan::Error& e) {
     fmt::print(stderr, "objscan: error: {}\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // (a memory limit such as `dataset batch --memory-limit`, or the machine's)
+    fmt::print(stderr, "objscan: error: out of memory\n");
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "objscan: internal error: {}\n", e.what());

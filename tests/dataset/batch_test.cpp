@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include "dataset_testing.h"
 #include "objscan/core/atomic_file.h"
@@ -280,6 +281,105 @@ TEST(DatasetBatch, MissingOrMalformedInspectionLeavesNoVerdictAndSaysWhy) {
   apply_inspection(dir, r);
   EXPECT_EQ(r.verdict, "accept");
   EXPECT_EQ(r.score, 0.7);
+}
+
+// ---- faults (issue 24): memory, disk, a second batch ----
+
+TEST(DatasetBatchFaults, AJobOverItsMemoryLimitFailsAsOutOfMemory) {
+  BatchFixture f("batch_memory");
+  auto o = f.options();
+  o.inspect_command.clear();
+  o.ids = {"ok1"};
+  o.job_command = "python3 -c 'bytearray(1 << 30)'";  // 1 GiB
+  o.memory_limit_mib = 256;
+  run_local_batch(*f.catalog, o);
+  const ResultRecord r = f.results().at("ok1");
+  EXPECT_EQ(r.status, Status::failed);
+  EXPECT_THAT(r.reason, ::testing::StartsWith("out of memory (limit 256 MiB)"));
+  EXPECT_THAT(r.reason, ::testing::HasSubstr("MemoryError"));
+  // The same job without the limit: the allocation holds (the limit, not the job, failed it).
+  o.memory_limit_mib = 0;
+  run_local_batch(*f.catalog, o);
+  EXPECT_EQ(f.results().at("ok1").status, Status::success);
+  // Killed by the kernel (SIGKILL) under a limit: out of memory; without one: just killed.
+  const fs::path dir = objscan::testing::make_temp_dir("judge_oom");
+  EXPECT_THAT(judge_job(dir, -1, SIGKILL, false, 0, 512).reason, ::testing::StartsWith("out of memory"));
+  EXPECT_THAT(judge_job(dir, -1, SIGKILL, false, 0, 0).reason, ::testing::StartsWith("killed by signal 9"));
+  o.memory_limit_mib = 4;
+  EXPECT_THROW(o.check(), InvalidArgument);
+}
+
+TEST(DatasetBatchFaults, NoJobStartsWhileTheOutputFolderIsShortOfSpace) {
+  BatchFixture f("batch_space");
+  auto o = f.options();
+  o.inspect_command.clear();
+  o.min_free_mib = 1e12;  // more than any disk has
+  try {
+    run_local_batch(*f.catalog, o);
+    FAIL() << "the batch ran without space";
+  } catch (const DiskFull& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no space left"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("was not started"));
+  }
+  EXPECT_TRUE(f.results().empty());
+  EXPECT_FALSE(fs::exists(f.runs_log));  // no job ran
+  o.min_free_mib = 1;
+  run_local_batch(*f.catalog, o);
+  f.expect_all_as_built();
+}
+
+TEST(DatasetBatchFaults, AFullDiskStopsTheBatchAndRecordsNothingForTheJobThatRanShort) {
+  // A real full disk: a 3 MiB tmpfs as the run's output folder, mounted in a
+  // private mount namespace (as root, or in a user namespace) for the batch alone.
+  BatchFixture f("batch_full");
+  const fs::path out = f.dir / "full";
+  fs::create_directories(out);
+  std::vector<std::string> argv{"unshare", "-m"};
+  if (geteuid() != 0) argv.insert(argv.begin() + 1, "-r");
+  for (const std::string& a : std::vector<std::string>{
+           "sh", "-c", "mount -t tmpfs -o size=3m tmpfs \"$0\" || exit 77; exec \"$@\"", out.string(),
+           testing::objscan_binary(), "dataset", "batch", "-d", (f.dir / "ds").string(), "--run", "test", "--out",
+           out.string(), "--id", "ok1", "--id", "ok2", "--id", "ok3", "--jobs", "1", "--min-free", "1",
+           "--no-inspect", "--job-command", testing::test_job_command(f.runs_log, 0.0, /*fill_kb=*/1600)})
+    argv.push_back(a);
+  const Captured c = run_capture(argv, 120);
+  if (c.exit.exit_code == 77 || c.err.rfind("unshare", 0) == 0)
+    GTEST_SKIP() << "no private tmpfs here: " << c.err;
+  // ok1 fits (1.6 of 3 MiB); ok2 runs out of space while it writes: the batch stops.
+  EXPECT_EQ(c.exit.exit_code, 1) << c.err;
+  EXPECT_THAT(c.err, ::testing::HasSubstr("no space left"));
+  EXPECT_THAT(c.err, ::testing::HasSubstr("ok2 failed"));
+  EXPECT_THAT(c.err, ::testing::HasSubstr("was not recorded"));
+  const auto res = f.results();
+  ASSERT_EQ(res.size(), 1u);
+  EXPECT_EQ(res.at("ok1").status, Status::success);
+  EXPECT_EQ(testing::count_runs(f.runs_log, "ok2"), 1u);
+  EXPECT_EQ(testing::count_runs(f.runs_log, "ok3"), 0u);
+}
+
+TEST(DatasetBatchFaults, ASecondBatchOfTheSameRunIsRefusedAnotherRunGoesAlongside) {
+  BatchFixture f("batch_two");
+  auto first = f.start_cli(/*sleep_s=*/0.5, /*jobs=*/1);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(f.runs_log) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(f.runs_log)) << read_file(f.dir / "cli.log");  // the first holds the run
+  auto batch = [&](const std::string& run) {  // the job of start_cli
+    return run_capture({testing::objscan_binary(), "dataset", "batch", "-d", (f.dir / "ds").string(), "--run", run,
+                        "--jobs", "2", "--job-command", testing::test_job_command(f.runs_log, 0.5)},
+                       120);
+  };
+  const Captured same = batch("test");
+  EXPECT_EQ(same.exit.exit_code, 1);
+  EXPECT_THAT(same.err, ::testing::HasSubstr("another batch of this run is running"));
+  // Another run of the same catalog writes its results beside the first's.
+  const Captured other = batch("other");
+  EXPECT_TRUE(other.exit.ok()) << other.err;
+  EXPECT_TRUE(first->wait().ok()) << read_file(f.dir / "cli.log");
+  f.expect_all_as_built();
+  const auto res = f.catalog->results(f.catalog->find_run("other")->id);
+  ASSERT_EQ(res.size(), f.scans.size());
+  for (const auto& s : f.scans) EXPECT_EQ(to_string(res.at(s.id).status), s.expected) << s.id;
 }
 
 }  // namespace

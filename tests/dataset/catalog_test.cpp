@@ -2,7 +2,10 @@
 
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "objscan/core/error.h"
+#include "objscan/dataset/check.h"
 #include "objscan/dataset/schema.h"
 #include "testing/testing.h"
 
@@ -92,6 +95,46 @@ TEST(DatasetCatalog, RefusesWhatIsNotACatalog) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("newer"));
   }
   EXPECT_THROW(Catalog::open(dir / "missing.sqlite"), IoError);
+}
+
+TEST(DatasetCatalog, ADamagedCatalogIsRefusedAtOpenAndCheckSaysWhere) {
+  const auto dir = objscan::testing::make_temp_dir("catalog_damage");
+  {
+    auto c = Catalog::create(dir / "ds");
+    c.add_category("car");
+    sql::Transaction tx(c.db());
+    for (int i = 0; i < 3000; ++i) c.put_scan(scan(fmt::format("s{:05d}", i), "car"));  // many pages
+    ScanRecord gone = scan("gone", "car");
+    gone.path = (dir / "nowhere.zip").string();
+    c.put_scan(gone);
+    tx.commit();
+  }
+  const fs::path file = dir / "ds" / kCatalogFileName;
+  CatalogCheck k = check_catalog(dir / "ds");
+  EXPECT_TRUE(k.sound());
+  EXPECT_EQ(k.scans, 3001u);
+  EXPECT_EQ(k.scans_data_missing, 1u);
+  EXPECT_THAT(k.examples, ::testing::ElementsAre(::testing::HasSubstr("scan gone")));
+  // A page in the middle overwritten (a disk error, a half-finished copy).
+  const auto size = fs::file_size(file);
+  ASSERT_GT(size, 16u * 4096u);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2 / 4096 * 4096));
+    const std::string junk(4096, '\xab');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  try {
+    Catalog::open(dir / "ds");
+    FAIL() << "a damaged catalog was opened";
+  } catch (const FormatError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("the catalog is damaged"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(file.string()));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("objscan dataset check"));
+  }
+  k = check_catalog(dir / "ds");
+  EXPECT_FALSE(k.sound());
+  EXPECT_THAT(k.damage, ::testing::Contains(::testing::HasSubstr("Page")));
 }
 
 TEST(DatasetCatalog, FiltersByCategoryIdAndStatus) {

@@ -45,6 +45,26 @@ TEST(DatasetCli, BadInputIsOneClearLine) {
   expect_error(objscan({"dataset", "batch", "-d", ds, "--job-command", "true"}), "vanished");
   expect_error(objscan({"dataset", "batch", "-d", ds, "--job-command", "run {nothing}"}), "unknown placeholder");
   expect_error(objscan({"dataset", "report", "-d", ds}), "no batch run yet");
+  // dataset check: a sound file whose scan vanished is reported, not an error.
+  const Captured sound = objscan({"dataset", "check", "-d", ds});
+  EXPECT_TRUE(sound.exit.ok()) << sound.err;
+  EXPECT_THAT(sound.out, ::testing::HasSubstr("sound"));
+  EXPECT_THAT(sound.out, ::testing::HasSubstr("1 of them missing"));
+  EXPECT_THAT(sound.out, ::testing::HasSubstr("s1.zip is gone"));
+  // The second half of the file overwritten: every command refuses it, check says why.
+  const fs::path file = dir / "ds" / "catalog.sqlite";
+  const auto size = fs::file_size(file);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2 / 4096 * 4096));
+    const std::string junk(size - size / 2 / 4096 * 4096, '\x5a');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  expect_error(objscan({"dataset", "stats", "-d", ds}), "the catalog is damaged");
+  const Captured damaged = objscan({"dataset", "check", "-d", ds});
+  EXPECT_EQ(damaged.exit.exit_code, 1);
+  EXPECT_THAT(damaged.out, ::testing::HasSubstr("damaged: "));
+  EXPECT_THAT(damaged.err, ::testing::HasSubstr("restore it from a copy"));
 }
 
 TEST(DatasetCli, InitAddBatchListReport) {

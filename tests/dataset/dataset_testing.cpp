@@ -107,9 +107,9 @@ fs::path source_dir() {
   return s && *s ? fs::path(s) : fs::path(OBJSCAN_TEST_SOURCE_DIR);
 }
 
-std::string test_job_command(const fs::path& runs_log, double sleep_s) {
-  return fmt::format("sh '{}' {{objscan}} {{scan}} {{out}} {{id}} '{}' {}",
-                     (source_dir() / "tests/dataset/test_job.sh").string(), runs_log.string(), sleep_s);
+std::string test_job_command(const fs::path& runs_log, double sleep_s, int fill_kb) {
+  return fmt::format("sh '{}' {{objscan}} {{scan}} {{out}} {{id}} '{}' {} {}",
+                     (source_dir() / "tests/dataset/test_job.sh").string(), runs_log.string(), sleep_s, fill_kb);
 }
 
 std::size_t count_runs(const fs::path& runs_log, const std::string& id) {

@@ -40,8 +40,9 @@ std::string objscan_binary();
 std::filesystem::path source_dir();
 
 // The job template running tests/dataset/test_job.sh, which appends the scan
-// id to runs_log each time it runs and sleeps sleep_s before working.
-std::string test_job_command(const std::filesystem::path& runs_log, double sleep_s = 0.0);
+// id to runs_log each time it runs and sleeps sleep_s before working (and
+// writes fill_kb kilobytes into its folder first).
+std::string test_job_command(const std::filesystem::path& runs_log, double sleep_s = 0.0, int fill_kb = 0);
 // How many times test_job.sh ran for `id` (lines of runs_log equal to it).
 std::size_t count_runs(const std::filesystem::path& runs_log, const std::string& id);
 

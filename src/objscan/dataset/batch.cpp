@@ -28,6 +28,9 @@ void BatchOptions::check() const {
           pipeline);
   require(jobs >= 1 && jobs <= 1024, "--jobs must be in [1, 1024], not {}", jobs);
   require(timeout_s >= 0, "the job timeout must not be negative");
+  require(memory_limit_mib == 0.0 || memory_limit_mib >= 16.0,
+          "the job memory limit must be 0 (none) or at least 16 MiB, got {}", memory_limit_mib);
+  require(min_free_mib >= 0.0, "the free space to keep must not be negative, got {}", min_free_mib);
   const std::string name = run_name();
   require(name.find('/') == std::string::npos && name != "." && name != "..",
           "run name '{}' must not contain '/'", name);
@@ -178,7 +181,8 @@ BatchPlan plan_batch(Catalog& catalog, const BatchOptions& o, const RunRecord& r
       continue;
     }
     plan.todo.push_back(JobSpec{run.name, s.id, *s.path, s.category.value_or(""), run.pipeline, run.job_command,
-                                o.objscan_binary, run.output_dir, o.timeout_s, "", o.inspect_command});
+                                o.objscan_binary, run.output_dir, o.timeout_s, "", o.inspect_command,
+                                o.memory_limit_mib, o.min_free_mib});
   }
   return plan;
 }

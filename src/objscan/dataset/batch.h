@@ -31,6 +31,10 @@ struct BatchOptions {
   std::string objscan_binary = "objscan";  // the value of {objscan}
   std::string version;                  // objscan version recorded with a new run
   double timeout_s = 0.0;               // kill a job after this long (0 = never)
+  double memory_limit_mib = 0.0;        // a job's address space (JobSpec::memory_limit_mib; 0 = none)
+  // Free space the output folder keeps (JobSpec::min_free_mib): below it the
+  // batch stops with DiskFull and records nothing for the job that ran short.
+  double min_free_mib = 200.0;
   // Run in each successful job's folder to judge the reconstruction (worker.h:
   // JobSpec::inspect_command; its verdict fills Table 1's "selected"); empty: none.
   std::string inspect_command = default_inspect_command();
@@ -38,7 +42,7 @@ struct BatchOptions {
   bool include_rejected = false;        // run scans that screening rejected
   bool skip_missing = false;            // skip scans without local data instead of failing
   bool show_progress = true;            // progress line on a terminal
-  // Throws InvalidArgument for a bad pipeline, job template, jobs or timeout.
+  // Throws InvalidArgument for a bad pipeline, job template, jobs, timeout or limit.
   void check() const;
   std::string run_name() const { return run.empty() ? pipeline : run; }
   std::string command() const;          // job_command or the pipeline's default

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "objscan/core/error.h"
+#include "objscan/dataset/check.h"
 #include "objscan/dataset/schema.h"
 #include "objscan/dataset/util.h"
 
@@ -24,6 +25,13 @@ void check_identity(sql::Db& db) {
                                 "is an SQLite database but not an objscan catalog "
                                 "(application_id {:#x})",
                                 app);
+}
+
+[[noreturn]] void throw_damaged(const fs::path& file, const std::string& finding) {
+  throw_for_file<FormatError>(file.string(),
+                              "the catalog is damaged (SQLite: {}); `objscan dataset check -d {}` lists what is "
+                              "wrong; restore the file from a copy",
+                              finding, file.parent_path().string());
 }
 
 constexpr const char* kScanColumns =
@@ -99,8 +107,11 @@ Catalog Catalog::open(const fs::path& dir_or_file) {
     check_identity(db);
   } catch (const FormatError& e) {
     if (std::string(e.what()).find("objscan catalog") != std::string::npos) throw;
+    if (std::string(e.what()).find("malformed") != std::string::npos) throw_damaged(file, e.what());
     throw_for_file<FormatError>(file.string(), "not an objscan catalog (not an SQLite database)");
   }
+  // A damaged file (cut short, partly overwritten) is refused before anything reads or writes it.
+  if (const auto damage = sqlite_damage(db, /*quick=*/true, 3); !damage.empty()) throw_damaged(file, damage.front());
   configure(db);
   migrate(db);
   return Catalog(fs::absolute(file).parent_path(), std::move(db));

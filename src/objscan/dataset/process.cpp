@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,14 +40,31 @@ std::vector<char*> c_argv(const std::vector<std::string>& argv) {
   return out;
 }
 
+struct Fds {
+  int log = -1, out = -1, err = -1;
+};
+
+// What the child sets up before exec.
+struct Setup {
+  bool group = true, pdeath = true;
+  rlim_t memory_limit = 0;  // RLIMIT_AS, 0 = none
+  pid_t parent = 0;
+};
+
 // Only async-signal-safe calls between fork and exec. Reports errno on `report`.
-[[noreturn]] void child_exec(char* const* argv, int log_fd, int stdout_fd, int stderr_fd,
-                             bool group, bool pdeath, pid_t parent, int report) {
+[[noreturn]] void child_exec(char* const* argv, const Fds& fds, const Setup& setup, int report) {
+  const int log_fd = fds.log, stdout_fd = fds.out, stderr_fd = fds.err;
+  const bool group = setup.group, pdeath = setup.pdeath;
+  const pid_t parent = setup.parent;
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, nullptr);
   for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT}) ::signal(s, SIG_DFL);
   if (group) setpgid(0, 0);
+  if (setup.memory_limit > 0) {
+    const rlimit limit{setup.memory_limit, setup.memory_limit};
+    setrlimit(RLIMIT_AS, &limit);
+  }
   if (pdeath) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
@@ -63,23 +81,19 @@ std::vector<char*> c_argv(const std::vector<std::string>& argv) {
   _exit(127);
 }
 
-struct Fds {
-  int log = -1, out = -1, err = -1;
-};
-
-pid_t start(const std::vector<std::string>& argv, Fds fds, bool group, bool pdeath) {
+pid_t start(const std::vector<std::string>& argv, Fds fds, Setup setup) {
   if (argv.empty()) throw InvalidArgument("cannot run an empty command");
   auto cargv = c_argv(argv);
   int report[2];
   if (pipe2(report, O_CLOEXEC) != 0) throw IoError(fmt::format("pipe: {}", std::strerror(errno)));
-  const pid_t parent = getpid();
+  setup.parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) {
     close(report[0]);
     close(report[1]);
     throw IoError(fmt::format("cannot fork to run {}: {}", argv[0], std::strerror(errno)));
   }
-  if (pid == 0) child_exec(cargv.data(), fds.log, fds.out, fds.err, group, pdeath, parent, report[1]);
+  if (pid == 0) child_exec(cargv.data(), fds, setup, report[1]);
   close(report[1]);
   int err = 0;
   const auto n = read(report[0], &err, sizeof err);
@@ -102,7 +116,7 @@ Child::Child(const ProcessSpec& spec) : group_(spec.own_process_group) {
       throw_for_file<IoError>(spec.log_file.string(), "cannot open log: {}", std::strerror(errno));
   }
   try {
-    pid_ = start(spec.argv, fds, spec.own_process_group, spec.kill_with_parent);
+    pid_ = start(spec.argv, fds, {spec.own_process_group, spec.kill_with_parent, spec.memory_limit_bytes});
   } catch (...) {
     if (fds.log >= 0) close(fds.log);
     throw;
@@ -162,7 +176,7 @@ Captured run_capture(const std::vector<std::string>& argv, double timeout_s) {
   }
   pid_t pid = -1;
   try {
-    pid = start(argv, Fds{-1, out[1], err[1]}, /*group=*/false, /*pdeath=*/true);
+    pid = start(argv, Fds{-1, out[1], err[1]}, Setup{/*group=*/false, /*pdeath=*/true});
   } catch (...) {
     for (int fd : {out[0], out[1], err[0], err[1]}) close(fd);
     throw;

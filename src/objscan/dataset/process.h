@@ -8,6 +8,7 @@
 #include <sys/types.h>
 
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ struct ProcessSpec {
   std::filesystem::path log_file;       // stdout and stderr (appended); empty = inherit
   bool own_process_group = true;        // so terminate() reaches the whole job
   bool kill_with_parent = true;         // SIGKILL when the spawning thread dies
+  // The job's address space (RLIMIT_AS), bytes; 0 = unlimited. An allocation
+  // beyond it fails in the job (std::bad_alloc, MemoryError) instead of the
+  // machine swapping or the kernel's OOM killer picking a process.
+  std::uint64_t memory_limit_bytes = 0;
 };
 
 class Child {

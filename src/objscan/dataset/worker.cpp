@@ -1,10 +1,13 @@
 #include "objscan/dataset/worker.h"
 
 #include <signal.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <thread>
 
@@ -32,7 +35,9 @@ json to_json(const JobSpec& j) {
           {"output_root", j.output_root.string()},
           {"timeout_s", j.timeout_s},
           {"submission", j.submission},
-          {"inspect_command", j.inspect_command}};
+          {"inspect_command", j.inspect_command},
+          {"memory_limit_mib", j.memory_limit_mib},
+          {"min_free_mib", j.min_free_mib}};
 }
 
 JobSpec job_spec_from_json(const json& j, const std::string& where) {
@@ -49,6 +54,8 @@ JobSpec job_spec_from_json(const json& j, const std::string& where) {
     s.timeout_s = j.value("timeout_s", 0.0);
     s.submission = j.value("submission", "");
     s.inspect_command = j.value("inspect_command", "");
+    s.memory_limit_mib = j.value("memory_limit_mib", 0.0);
+    s.min_free_mib = j.value("min_free_mib", 0.0);
     return s;
   } catch (const json::exception& e) {
     throw_for_file<FormatError>(where, "bad job description: {}", e.what());
@@ -57,14 +64,25 @@ JobSpec job_spec_from_json(const json& j, const std::string& where) {
 
 namespace {
 
-std::string last_log_line(const fs::path& log) {
+// The last `bytes` of a log.
+std::string log_tail(const fs::path& log, std::streamoff bytes) {
   std::ifstream in(log, std::ios::binary);
   if (!in) return {};
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::streamoff>(in.tellg());
-  const std::streamoff start = std::max<std::streamoff>(0, size - 4096);
-  in.seekg(start);
-  std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.seekg(std::max<std::streamoff>(0, size - bytes));
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// What failed allocations print: C++ (objscan's own "out of memory" too), C, Python.
+bool says_out_of_memory(const std::string& log) {
+  for (const char* m : {"bad_alloc", "out of memory", "Cannot allocate memory", "MemoryError"})
+    if (log.find(m) != std::string::npos) return true;
+  return false;
+}
+
+std::string last_log_line(const fs::path& log) {
+  std::string tail = log_tail(log, 4096);
   while (!tail.empty() && (tail.back() == '\n' || tail.back() == '\r' || tail.back() == ' '))
     tail.pop_back();
   const auto nl = tail.rfind('\n');
@@ -99,10 +117,8 @@ bool apply_report(const fs::path& file, ResultRecord& r) {
   return true;
 }
 
-}  // namespace
-
-ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool timed_out,
-                       double timeout_s) {
+// The outcome from the exit and report.json alone.
+ResultRecord judge_exit(const fs::path& out_dir, int exit_code, int signal, bool timed_out, double timeout_s) {
   ResultRecord r;
   if (signal == 0) r.exit_code = exit_code;
   const bool reported = apply_report(out_dir / kReportFile, r);
@@ -127,6 +143,38 @@ ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool 
   if (r.status == Status::success) r.reason.clear();
   return r;
 }
+
+}  // namespace
+
+ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool timed_out,
+                       double timeout_s, double memory_limit_mib) {
+  ResultRecord r = judge_exit(out_dir, exit_code, signal, timed_out, timeout_s);
+  const bool oom = memory_limit_mib > 0.0 && r.status == Status::failed && !timed_out &&
+                   (signal == SIGKILL || says_out_of_memory(log_tail(out_dir / kJobLog, 65536)));
+  if (oom) r.reason = fmt::format("out of memory (limit {:.0f} MiB): {}", memory_limit_mib, r.reason);
+  return r;
+}
+
+double free_space_mib(const fs::path& path) {
+  struct statvfs st {};
+  if (statvfs(path.c_str(), &st) != 0) throw_for_file<IoError>(path.string(), "cannot stat the file system: {}", std::strerror(errno));
+  return static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize) / (1024.0 * 1024.0);
+}
+
+namespace {
+
+[[noreturn]] void throw_disk_full(const fs::path& root, double min_free_mib, const std::string& what) {
+  throw DiskFull(fmt::format("{}: no space left ({:.1f} MiB free, the batch keeps {:.0f} MiB): {}; free space and rerun "
+                             "the batch to go on", root.string(), free_space_mib(root), min_free_mib, what));
+}
+
+// Throws DiskFull when root has less than min_free_mib (0: never).
+void require_free_space(const fs::path& root, double min_free_mib, const std::string& what) {
+  if (min_free_mib > 0.0 && free_space_mib(root) < min_free_mib) throw_disk_full(root, min_free_mib, what);
+}
+
+}  // namespace
+
 
 void apply_inspection(const fs::path& out_dir, ResultRecord& r) {
   const fs::path file = out_dir / kInspectionFile;
@@ -290,7 +338,9 @@ std::optional<ResultRecord> execute(const JobSpec& spec, const fs::path& tmp,
                       {"pipeline", spec.pipeline}, {"run", spec.run}});
   std::optional<Child> child;
   try {
-    child.emplace(ProcessSpec{argv, tmp / kJobLog});
+    ProcessSpec ps{argv, tmp / kJobLog};
+    ps.memory_limit_bytes = static_cast<std::uint64_t>(spec.memory_limit_mib * 1024.0 * 1024.0);
+    child.emplace(ps);
   } catch (const IoError& e) {
     ResultRecord r;
     r.reason = e.what();
@@ -298,7 +348,7 @@ std::optional<ResultRecord> execute(const JobSpec& spec, const fs::path& tmp,
   }
   const JobRun run = supervise(*child, spec.timeout_s, cancel);
   if (run.cancelled) return std::nullopt;
-  return judge_job(tmp, run.exit.exit_code, run.exit.signal, run.timed_out, spec.timeout_s);
+  return judge_job(tmp, run.exit.exit_code, run.exit.signal, run.timed_out, spec.timeout_s, spec.memory_limit_mib);
 }
 
 // Runs the inspection in a finished job's folder; false if cancelled.
@@ -345,6 +395,7 @@ std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string&
   const fs::path tmp = root / (spec.scan_id + ".tmp-" + tag);
   std::error_code ec;
   fs::create_directories(root, ec);
+  require_free_space(root, spec.min_free_mib, fmt::format("{} was not started", spec.scan_id));
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec))
     throw_for_file<IoError>(tmp.string(), "cannot create the job's folder: {}", ec.message());
@@ -359,6 +410,14 @@ std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string&
   if (!r) {
     fs::remove_all(tmp, ec);
     return std::nullopt;
+  }
+  if (r->status == Status::failed && spec.min_free_mib > 0.0) {
+    // A job that failed on a full disk is not recorded as the scan's failure.
+    const bool enospc = log_tail(tmp / kJobLog, 65536).find("No space left on device") != std::string::npos;
+    if (enospc || free_space_mib(root) < spec.min_free_mib) {
+      fs::remove_all(tmp, ec);
+      throw_disk_full(root, spec.min_free_mib, fmt::format("{} failed ({}) and was not recorded", spec.scan_id, r->reason));
+    }
   }
   r->scan_id = spec.scan_id;
   r->started = started;

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "objscan/core/error.h"
 #include "objscan/dataset/records.h"
 
 namespace objscan::dataset {
@@ -39,7 +40,22 @@ struct JobSpec {
   // placeholders): it writes <out>/inspection.json, whose verdict the result
   // records. Empty: no inspection.
   std::string inspect_command;
+  // The job's address space, MiB (ProcessSpec::memory_limit_bytes); 0 = none.
+  // A job that fails on an allocation is reported "failed: out of memory".
+  double memory_limit_mib = 0.0;
+  // Free space the output folder must keep, MiB: below it no job starts, and
+  // a job that failed while it ran short is not recorded (a full disk fails
+  // every job alike; it is not the scan's fault): run_scan_job throws DiskFull.
+  double min_free_mib = 0.0;
 };
+
+// The output folder ran out of space (JobSpec::min_free_mib).
+struct DiskFull : IoError {
+  using IoError::IoError;
+};
+
+// Free space of the file system holding `path`, MiB.
+double free_space_mib(const std::filesystem::path& path);
 
 nlohmann::json to_json(const JobSpec& j);
 JobSpec job_spec_from_json(const nlohmann::json& j, const std::string& where);
@@ -56,9 +72,11 @@ std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string&
 // and says why in verdict_reasons.
 void apply_inspection(const std::filesystem::path& out_dir, ResultRecord& r);
 
-// Judges a finished job from its exit and its optional report.json.
+// Judges a finished job from its exit and its optional report.json; with a
+// memory limit, a job that failed on an allocation (its log says so, or the
+// kernel killed it) as out of memory.
 ResultRecord judge_job(const std::filesystem::path& out_dir, int exit_code, int signal,
-                       bool timed_out, double timeout_s);
+                       bool timed_out, double timeout_s, double memory_limit_mib = 0.0);
 
 // Reads <dir>/result.json. Throws IoError / FormatError naming the file.
 ResultRecord read_result_file(const std::filesystem::path& dir);

@@ -6,8 +6,9 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 DEMO_DIR ?= demo-output
 FUZZ_SECONDS ?= 10
+FUZZ_RUNS ?= 0
 
-.PHONY: all deps configure build test demo bench fuzz clean
+.PHONY: all deps configure build test test-sanitize demo bench fuzz clean
 
 all: build
 
@@ -26,15 +27,26 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
+# The whole test suite built with AddressSanitizer + UBSan (build-sanitize/;
+# the Python module and benchmarks left out): any report fails its test.
+SANITIZE_DIR ?= build-sanitize
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOBJSCAN_SANITIZE=ON \
+	  -DOBJSCAN_PYTHON_MODULE=OFF -DOBJSCAN_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) --timeout 3000
+
 demo: build
 	@./scripts/demo.sh $(BUILD_DIR)/apps/objscan/objscan $(DEMO_DIR)
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/bench_*; do [ -x "$$b" ] && "$$b"; done
 
-# libFuzzer targets of fuzz/, FUZZ_SECONDS each (scripts/fuzz.sh; build-fuzz/).
+# libFuzzer targets of fuzz/, FUZZ_SECONDS each, or FUZZ_RUNS inputs each
+# from a fixed seed (CI's short pass) (scripts/fuzz.sh; build-fuzz/).
 fuzz: deps
-	@./scripts/fuzz.sh $(FUZZ_SECONDS)
+	@FUZZ_RUNS=$(FUZZ_RUNS) ./scripts/fuzz.sh $(FUZZ_SECONDS)
 
 clean:
-	rm -rf $(BUILD_DIR) $(DEMO_DIR) build-fuzz
+	rm -rf $(BUILD_DIR) $(DEMO_DIR) build-fuzz $(SANITIZE_DIR)

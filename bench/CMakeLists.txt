@@ -37,3 +37,7 @@ target_compile_definitions(bench_record PRIVATE OBJSCAN_SOURCE_DIR="${PROJECT_SO
 objscan_layer_benchmark(inspect objscan::inspect)
 # dataset site of the 10,933-scan Redwood metadata (goal: < 10 s).
 objscan_layer_benchmark(site objscan::site objscan::dataset)
+# The 10-minute scan of issue 24: frames/s and resident memory over 18,000 frames.
+add_executable(long_scan long_scan.cpp)
+target_link_libraries(long_scan PRIVATE objscan::pipeline objscan::hifi objscan::io CLI11::CLI11 fmt::fmt)
+objscan_target_options(long_scan)

@@ -44,9 +44,10 @@ struct StageSamples {
 // Runs the tracker over the frames until the end or loss.
 void track_all(io::FrameSource& source, const ReconstructOptions& options, tracking::Tracker& tracker,
                const FrameCallback& on_frame, ReconstructResult& r, StageSamples& s, std::vector<Rejection>& rej,
-               std::string& frame_log, FrameFilter* filter) {
+               std::ostream& frame_log, FrameFilter* filter) {
   FramePrefetcher frames(source, options.max_frames, options.prefetch, 3, filter);
   RgbdFrame frame;
+  std::string row;
   const bool stamped = source.has_timestamps();
   for (;;) {
     const auto t0 = Clock::now();
@@ -67,7 +68,9 @@ void track_all(io::FrameSource& source, const ReconstructOptions& options, track
     if (options.anchor_to_ground_truth && tracker.trajectory().empty() && frame.world_from_camera_gt)
       tracker.set_initial_pose(*frame.world_from_camera_gt);
     const tracking::FrameReport& fr = tracker.track(frame);
-    tracking::append_frame_log_row(fr, frame_log);
+    row.clear();
+    tracking::append_frame_log_row(fr, row);
+    frame_log << row;  // streamed: a long scan keeps no per-frame text in memory
     if (fr.accepted) {
       s.add_tracked(fr.times);
     } else {
@@ -138,9 +141,10 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   tracking::Tracker tracker(source.camera(), o.tracker);
   StageSamples samples;
   std::vector<Rejection> rejections;
-  std::string frame_log = tracking::frame_log_header();
+  AtomicFile frame_log(outdir / "frames.csv");
+  frame_log.stream() << tracking::frame_log_header();
   const auto t_loop = Clock::now();
-  track_all(source, o, tracker, on_frame, r, samples, rejections, frame_log, filter);
+  track_all(source, o, tracker, on_frame, r, samples, rejections, frame_log.stream(), filter);
   r.loop_s = ms_since(t_loop) / 1e3;
   require(r.frames_read > r.frames_unreadable, "{}: no readable frame ({} unreadable)", source.path().string(),
           r.frames_unreadable);
@@ -165,7 +169,7 @@ ReconstructResult reconstruct(io::FrameSource& source, const ReconstructOptions&
   r.blocks = tracker.volume().num_blocks();
   io::write_tum_trajectory(outdir / "trajectory.txt", r.trajectory);
   io::write_log_trajectory(outdir / "trajectory.log", r.trajectory);
-  write_file_atomic(outdir / "frames.csv", frame_log);
+  frame_log.commit();
   const fs::path mesh_path = outdir / mesh_file_name(r.success);
   remove_stale(outdir / mesh_file_name(!r.success));
   if (options.write_mesh && r.frames_tracked > 0) {

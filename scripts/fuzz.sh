@@ -8,7 +8,8 @@
 # build-fuzz/crashes/ and the script fails. Usage:
 #   scripts/fuzz.sh [SECONDS [TARGET...]]     (default 10 s, every target)
 # With FUZZ_RUNS=N (CI's short pass) each target instead runs N inputs from
-# a fixed seed on a fresh copy of its seed corpus: the same inputs each time.
+# a fixed seed on a fresh copy of its seed corpus (the mutations can still
+# vary a little where threaded code changes the coverage feedback).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-10}

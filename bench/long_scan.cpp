@@ -18,8 +18,8 @@
 #include <fmt/format.h>
 
 #include "objscan/hifi/reconstruct.h"
-#include "objscan/pipeline/reconstruct.h"
 #include "objscan/io/frame_source.h"
+#include "objscan/pipeline/reconstruct.h"
 
 namespace {
 
@@ -52,7 +52,8 @@ class Sampler {
     if (frames == 0 || (frames % kEvery != 0 && frames % per_minute_ != 0)) return;
     const double s = std::chrono::duration<double>(Clock::now() - t0_).count();
     const Memory m = memory_now();
-    if (frames % kEvery == 0 && csv_) csv_ << fmt::format("{},{:.2f},{:.1f},{:.1f}\n", frames, s, m.rss_mib, m.peak_mib) << std::flush;
+    if (frames % kEvery == 0 && csv_)
+      csv_ << fmt::format("{},{:.2f},{:.1f},{:.1f}\n", frames, s, m.rss_mib, m.peak_mib) << std::flush;
     if (frames % per_minute_ == 0)
       fmt::print("minute {:2}: {:6} frames, {:6.1f} frames/s, RSS {:7.1f} MiB, peak {:7.1f} MiB\n",
                  frames / per_minute_, frames, static_cast<double>(frames) / s, m.rss_mib, m.peak_mib);
@@ -99,8 +100,10 @@ class LoopedSource : public objscan::io::FrameSource {
     }
     if (status == objscan::io::FrameStatus::kEnd) return status;  // an empty scan
     if (loop_ == 0) {
-      if (next_ > 0) interval_ = frame.timestamp_s - last_time_;
-      else first_time_ = frame.timestamp_s;
+      if (next_ > 0)
+        interval_ = frame.timestamp_s - last_time_;
+      else
+        first_time_ = frame.timestamp_s;
       last_time_ = frame.timestamp_s;
     }
     frame.index += static_cast<std::int64_t>(loop_ * loop_frames_);

@@ -198,10 +198,16 @@ void add_stats(CLI::App& parent) {
 }
 
 json check_json(const ds::CatalogCheck& k) {
-  return {{"file", k.file.string()}, {"sound", k.sound()}, {"damage", k.damage},
-          {"schema_version", k.schema_version}, {"scans", k.scans}, {"scans_with_data", k.scans_with_data},
-          {"scans_data_missing", k.scans_data_missing}, {"results", k.results},
-          {"results_folder_missing", k.results_folder_missing}, {"examples", k.examples}};
+  return {{"file", k.file.string()},
+          {"sound", k.sound()},
+          {"damage", k.damage},
+          {"schema_version", k.schema_version},
+          {"scans", k.scans},
+          {"scans_with_data", k.scans_with_data},
+          {"scans_data_missing", k.scans_data_missing},
+          {"results", k.results},
+          {"results_folder_missing", k.results_folder_missing},
+          {"examples", k.examples}};
 }
 
 void add_check(CLI::App& parent) {
@@ -215,10 +221,11 @@ void add_check(CLI::App& parent) {
     if (*as_json) {
       fmt::print("{}\n", check_json(k).dump(2));
     } else if (k.sound()) {
-      fmt::print("{}: sound (schema v{}): {} scans ({} with local data, {} of them missing), {} results ({} "
-                 "folders missing)\n",
-                 k.file.string(), k.schema_version, k.scans, k.scans_with_data, k.scans_data_missing, k.results,
-                 k.results_folder_missing);
+      fmt::print(
+          "{}: sound (schema v{}): {} scans ({} with local data, {} of them missing), {} results ({} "
+          "folders missing)\n",
+          k.file.string(), k.schema_version, k.scans, k.scans_with_data, k.scans_data_missing, k.results,
+          k.results_folder_missing);
       for (const auto& e : k.examples) fmt::print("  {}\n", e);
     }
     if (!k.sound()) {

@@ -336,15 +336,35 @@ TEST(DatasetBatchFaults, AFullDiskStopsTheBatchAndRecordsNothingForTheJobThatRan
   fs::create_directories(out);
   std::vector<std::string> argv{"unshare", "-m"};
   if (geteuid() != 0) argv.insert(argv.begin() + 1, "-r");
-  for (const std::string& a : std::vector<std::string>{
-           "sh", "-c", "mount -t tmpfs -o size=3m tmpfs \"$0\" || exit 77; exec \"$@\"", out.string(),
-           testing::objscan_binary(), "dataset", "batch", "-d", (f.dir / "ds").string(), "--run", "test", "--out",
-           out.string(), "--id", "ok1", "--id", "ok2", "--id", "ok3", "--jobs", "1", "--min-free", "1",
-           "--no-inspect", "--job-command", testing::test_job_command(f.runs_log, 0.0, /*fill_kb=*/1600)})
+  for (const std::string& a : std::vector<std::string>{"sh",
+                                                       "-c",
+                                                       "mount -t tmpfs -o size=3m tmpfs \"$0\" || exit 77; exec \"$@\"",
+                                                       out.string(),
+                                                       testing::objscan_binary(),
+                                                       "dataset",
+                                                       "batch",
+                                                       "-d",
+                                                       (f.dir / "ds").string(),
+                                                       "--run",
+                                                       "test",
+                                                       "--out",
+                                                       out.string(),
+                                                       "--id",
+                                                       "ok1",
+                                                       "--id",
+                                                       "ok2",
+                                                       "--id",
+                                                       "ok3",
+                                                       "--jobs",
+                                                       "1",
+                                                       "--min-free",
+                                                       "1",
+                                                       "--no-inspect",
+                                                       "--job-command",
+                                                       testing::test_job_command(f.runs_log, 0.0, /*fill_kb=*/1600)})
     argv.push_back(a);
   const Captured c = run_capture(argv, 120);
-  if (c.exit.exit_code == 77 || c.err.rfind("unshare", 0) == 0)
-    GTEST_SKIP() << "no private tmpfs here: " << c.err;
+  if (c.exit.exit_code == 77 || c.err.rfind("unshare", 0) == 0) GTEST_SKIP() << "no private tmpfs here: " << c.err;
   // ok1 fits (1.6 of 3 MiB); ok2 runs out of space while it writes: the batch stops.
   EXPECT_EQ(c.exit.exit_code, 1) << c.err;
   EXPECT_THAT(c.err, ::testing::HasSubstr("no space left"));
@@ -364,7 +384,7 @@ TEST(DatasetBatchFaults, ASecondBatchOfTheSameRunIsRefusedAnotherRunGoesAlongsid
   while (!fs::exists(f.runs_log) && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_TRUE(fs::exists(f.runs_log)) << read_file(f.dir / "cli.log");  // the first holds the run
-  auto batch = [&](const std::string& run) {  // the job of start_cli
+  auto batch = [&](const std::string& run) {                            // the job of start_cli
     return run_capture({testing::objscan_binary(), "dataset", "batch", "-d", (f.dir / "ds").string(), "--run", run,
                         "--jobs", "2", "--job-command", testing::test_job_command(f.runs_log, 0.5)},
                        120);

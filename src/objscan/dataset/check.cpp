@@ -69,8 +69,8 @@ std::vector<std::string> sqlite_damage(sql::Db& db, bool quick, int max_messages
     if (!quick && rows.empty()) {
       sql::Stmt fk(db, "PRAGMA foreign_key_check");
       while (fk.step() && static_cast<int>(rows.size()) < max_messages)
-        rows.push_back(fmt::format("row {} of table {} refers to a missing row of {}", fk.i64(1), fk.text(0),
-                                   fk.text(2)));
+        rows.push_back(
+            fmt::format("row {} of table {} refers to a missing row of {}", fk.i64(1), fk.text(0), fk.text(2)));
     }
     return rows;
   } catch (const Error& e) {

@@ -17,12 +17,12 @@
 namespace objscan::dataset {
 
 struct CatalogCheck {
-  std::filesystem::path file;             // the catalog file checked
-  std::vector<std::string> damage;        // SQLite's findings (empty: the file is sound)
+  std::filesystem::path file;       // the catalog file checked
+  std::vector<std::string> damage;  // SQLite's findings (empty: the file is sound)
   int schema_version = 0;
   std::size_t scans = 0, scans_with_data = 0, scans_data_missing = 0;
   std::size_t results = 0, results_folder_missing = 0;
-  std::vector<std::string> examples;      // the first few missing scans and folders
+  std::vector<std::string> examples;  // the first few missing scans and folders
   bool sound() const { return damage.empty(); }
 };
 

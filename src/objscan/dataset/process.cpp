@@ -1,19 +1,18 @@
 #include "objscan/dataset/process.h"
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <thread>
+
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <cerrno>
-#include <chrono>
-#include <cstring>
-#include <thread>
-
-#include <fmt/format.h>
 
 #include "objscan/core/error.h"
 
@@ -53,28 +52,25 @@ struct Setup {
 
 // Only async-signal-safe calls between fork and exec. Reports errno on `report`.
 [[noreturn]] void child_exec(char* const* argv, const Fds& fds, const Setup& setup, int report) {
-  const int log_fd = fds.log, stdout_fd = fds.out, stderr_fd = fds.err;
-  const bool group = setup.group, pdeath = setup.pdeath;
-  const pid_t parent = setup.parent;
   sigset_t none;
   sigemptyset(&none);
   sigprocmask(SIG_SETMASK, &none, nullptr);
   for (int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT}) ::signal(s, SIG_DFL);
-  if (group) setpgid(0, 0);
+  if (setup.group) setpgid(0, 0);
   if (setup.memory_limit > 0) {
     const rlimit limit{setup.memory_limit, setup.memory_limit};
     setrlimit(RLIMIT_AS, &limit);
   }
-  if (pdeath) {
+  if (setup.pdeath) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(127);
+    if (getppid() != setup.parent) _exit(127);
   }
   const int devnull = open("/dev/null", O_RDONLY);
   if (devnull >= 0) dup2(devnull, 0);
-  if (stdout_fd >= 0) dup2(stdout_fd, 1);
-  else if (log_fd >= 0) dup2(log_fd, 1);
-  if (stderr_fd >= 0) dup2(stderr_fd, 2);
-  else if (log_fd >= 0) dup2(log_fd, 2);
+  if (fds.out >= 0) dup2(fds.out, 1);
+  else if (fds.log >= 0) dup2(fds.log, 1);
+  if (fds.err >= 0) dup2(fds.err, 2);
+  else if (fds.log >= 0) dup2(fds.log, 2);
   execvp(argv[0], argv);
   const int err = errno;
   [[maybe_unused]] auto n = write(report, &err, sizeof err);

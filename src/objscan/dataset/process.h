@@ -5,14 +5,14 @@
 // batch leaves no job running on unsupervised.
 #pragma once
 
-#include <sys/types.h>
-
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace objscan::dataset {
 

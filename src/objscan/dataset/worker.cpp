@@ -1,9 +1,5 @@
 #include "objscan/dataset/worker.h"
 
-#include <signal.h>
-#include <sys/statvfs.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -12,6 +8,9 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
@@ -146,8 +145,8 @@ ResultRecord judge_exit(const fs::path& out_dir, int exit_code, int signal, bool
 
 }  // namespace
 
-ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool timed_out,
-                       double timeout_s, double memory_limit_mib) {
+ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool timed_out, double timeout_s,
+                       double memory_limit_mib) {
   ResultRecord r = judge_exit(out_dir, exit_code, signal, timed_out, timeout_s);
   const bool oom = memory_limit_mib > 0.0 && r.status == Status::failed && !timed_out &&
                    (signal == SIGKILL || says_out_of_memory(log_tail(out_dir / kJobLog, 65536)));
@@ -157,15 +156,18 @@ ResultRecord judge_job(const fs::path& out_dir, int exit_code, int signal, bool 
 
 double free_space_mib(const fs::path& path) {
   struct statvfs st {};
-  if (statvfs(path.c_str(), &st) != 0) throw_for_file<IoError>(path.string(), "cannot stat the file system: {}", std::strerror(errno));
+  if (statvfs(path.c_str(), &st) != 0)
+    throw_for_file<IoError>(path.string(), "cannot stat the file system: {}", std::strerror(errno));
   return static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize) / (1024.0 * 1024.0);
 }
 
 namespace {
 
 [[noreturn]] void throw_disk_full(const fs::path& root, double min_free_mib, const std::string& what) {
-  throw DiskFull(fmt::format("{}: no space left ({:.1f} MiB free, the batch keeps {:.0f} MiB): {}; free space and rerun "
-                             "the batch to go on", root.string(), free_space_mib(root), min_free_mib, what));
+  throw DiskFull(
+      fmt::format("{}: no space left ({:.1f} MiB free, the batch keeps {:.0f} MiB): {}; free space and rerun "
+                  "the batch to go on",
+                  root.string(), free_space_mib(root), min_free_mib, what));
 }
 
 // Throws DiskFull when root has less than min_free_mib (0: never).
@@ -174,7 +176,6 @@ void require_free_space(const fs::path& root, double min_free_mib, const std::st
 }
 
 }  // namespace
-
 
 void apply_inspection(const fs::path& out_dir, ResultRecord& r) {
   const fs::path file = out_dir / kInspectionFile;
@@ -416,7 +417,8 @@ std::optional<ResultRecord> run_scan_job(const JobSpec& spec, const std::string&
     const bool enospc = log_tail(tmp / kJobLog, 65536).find("No space left on device") != std::string::npos;
     if (enospc || free_space_mib(root) < spec.min_free_mib) {
       fs::remove_all(tmp, ec);
-      throw_disk_full(root, spec.min_free_mib, fmt::format("{} failed ({}) and was not recorded", spec.scan_id, r->reason));
+      throw_disk_full(root, spec.min_free_mib,
+                      fmt::format("{} failed ({}) and was not recorded", spec.scan_id, r->reason));
     }
   }
   r->scan_id = spec.scan_id;

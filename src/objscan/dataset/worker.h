@@ -75,8 +75,8 @@ void apply_inspection(const std::filesystem::path& out_dir, ResultRecord& r);
 // Judges a finished job from its exit and its optional report.json; with a
 // memory limit, a job that failed on an allocation (its log says so, or the
 // kernel killed it) as out of memory.
-ResultRecord judge_job(const std::filesystem::path& out_dir, int exit_code, int signal,
-                       bool timed_out, double timeout_s, double memory_limit_mib = 0.0);
+ResultRecord judge_job(const std::filesystem::path& out_dir, int exit_code, int signal, bool timed_out,
+                       double timeout_s, double memory_limit_mib = 0.0);
 
 // Reads <dir>/result.json. Throws IoError / FormatError naming the file.
 ResultRecord read_result_file(const std::filesystem::path& dir);

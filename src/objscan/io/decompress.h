@@ -2,8 +2,9 @@
 // zlib streams (RFC 1950; .klg and .sens depth), bzip2 and the LZ4 frame
 // format (https://github.com/lz4/lz4/blob/dev/doc/lz4_Frame_format.md; ROS
 // bag chunks). Each writes exactly `expected_size` bytes into `out` (its
-// capacity reused) or throws FormatError naming `name`: corrupt data, or
-// data that decompresses to another size.
+// capacity reused; grown as data is produced, so that a size from a corrupt
+// header costs no memory the data does not fill) or throws FormatError
+// naming `name`: corrupt data, or data that decompresses to another size.
 #pragma once
 
 #include <cstddef>

@@ -35,6 +35,11 @@ SourceFormat file_format(const fs::path& file) {
 
 detail::Sequence read_folder(const fs::path& folder, const SourceOptions& options) {
   using namespace detail;
+  // The name lives for the whole function: clang 14's ASan reported a
+  // stack-use-after-scope (a false positive: the optimiser hoists a load of
+  // a case's temporary out of its cleanup) with folder.string() as the
+  // temporary argument of the throws below.
+  const std::string name = folder.string();
   switch (options.format) {
     case SourceFormat::kRedwood: return read_redwood_folder(folder, options);
     case SourceFormat::kTum: return read_tum(folder, options);
@@ -44,7 +49,7 @@ detail::Sequence read_folder(const fs::path& folder, const SourceOptions& option
     case SourceFormat::kKlg:
     case SourceFormat::kSens:
     case SourceFormat::kOni:
-      throw_for_file(folder.string(), "is a folder; this format is a recording file");
+      throw_for_file(name, "is a folder; this format is a recording file");
     case SourceFormat::kAuto: break;
   }
   // TUM first: its rgb/ and depth/ folders would look like Redwood's.
@@ -52,7 +57,7 @@ detail::Sequence read_folder(const fs::path& folder, const SourceOptions& option
   if (looks_like_seven_scenes(folder)) return read_seven_scenes(folder, options);
   if (looks_like_redwood_folder(folder)) return read_redwood_folder(folder, options);
   if (looks_like_open3d(folder)) return read_open3d(folder, options);
-  throw_for_file(folder.string(), "folder holds no scan: {}", kLayouts);
+  throw_for_file(name, "folder holds no scan: {}", kLayouts);
 }
 
 detail::Sequence read_scan_file(const fs::path& file, const SourceOptions& options) {

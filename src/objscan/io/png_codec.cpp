@@ -56,10 +56,24 @@ std::string describe(const spng_ihdr& h) {
   return fmt::format("{}-bit {}", h.bit_depth, type);
 }
 
+// Refuses a header whose image the file is too small to hold, before the
+// image is allocated: the pixel rows (filter bytes left out) are stored
+// deflated, and deflate compresses at most 1032:1 (zlib's technical notes).
+// A 30-byte file claiming 11280x12680 would otherwise cost 430 MB and seconds.
+void check_size_fits(const spng_ihdr& h, std::size_t file_bytes, const std::string& name) {
+  const int samples = h.color_type == SPNG_COLOR_TYPE_INDEXED ? 1 : channels_of(h.color_type);
+  const std::uint64_t row_bytes = (std::uint64_t{h.width} * samples * h.bit_depth + 7) / 8;
+  const std::uint64_t pixel_bytes = row_bytes * h.height;
+  if (pixel_bytes > std::uint64_t{1032} * file_bytes)
+    throw_for_file(name, "PNG header says {}x{} ({} bytes of pixels), more than its {} bytes can hold", h.width,
+                   h.height, pixel_bytes, file_bytes);
+}
+
 // Decodes into `out` (resized to the PNG's size) in spng format `fmt`.
 template <typename T>
-void decode_into(spng_ctx* ctx, const spng_ihdr& ihdr, int fmt, Image<T>& out,
-                 const std::string& name) {
+void decode_into(spng_ctx* ctx, const spng_ihdr& ihdr, int fmt, Image<T>& out, const std::string& name,
+                 std::size_t file_bytes) {
+  check_size_fits(ihdr, file_bytes, name);
   std::size_t len = 0;
   if (int e = spng_decoded_image_size(ctx, fmt, &len)) fail(name, "cannot decode PNG", e);
   out.resize(static_cast<int>(ihdr.width), static_cast<int>(ihdr.height));
@@ -117,7 +131,7 @@ void decode_png_u16(ByteSpan bytes, ImageU16& out, const std::string& name) {
   SpngPtr ctx = open_decoder(bytes, name, ihdr);
   if (ihdr.color_type != SPNG_COLOR_TYPE_GRAYSCALE || ihdr.bit_depth != 16)
     throw_for_file(name, "expected a 16-bit greyscale PNG, found {}", describe(ihdr));
-  decode_into(ctx.get(), ihdr, SPNG_FMT_PNG, out, name);  // SPNG_FMT_PNG: host-endian samples
+  decode_into(ctx.get(), ihdr, SPNG_FMT_PNG, out, name, bytes.size());  // SPNG_FMT_PNG: host-endian samples
 }
 
 void decode_png_u8(ByteSpan bytes, ImageU8& out, const std::string& name) {
@@ -125,13 +139,13 @@ void decode_png_u8(ByteSpan bytes, ImageU8& out, const std::string& name) {
   SpngPtr ctx = open_decoder(bytes, name, ihdr);
   if (ihdr.color_type != SPNG_COLOR_TYPE_GRAYSCALE || ihdr.bit_depth > 8)
     throw_for_file(name, "expected an 8-bit greyscale PNG, found {}", describe(ihdr));
-  decode_into(ctx.get(), ihdr, SPNG_FMT_G8, out, name);
+  decode_into(ctx.get(), ihdr, SPNG_FMT_G8, out, name, bytes.size());
 }
 
 void decode_png_rgb(ByteSpan bytes, ImageRgb8& out, const std::string& name) {
   spng_ihdr ihdr{};
   SpngPtr ctx = open_decoder(bytes, name, ihdr);
-  decode_into(ctx.get(), ihdr, SPNG_FMT_RGB8, out, name);
+  decode_into(ctx.get(), ihdr, SPNG_FMT_RGB8, out, name, bytes.size());
 }
 
 void encode_png_u16(const ImageU16& image, Bytes& out, const PngEncodeOptions& options) {

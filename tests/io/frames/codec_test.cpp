@@ -123,6 +123,28 @@ TEST(PngCodec, WrongTypesAndGarbageAreFormatErrors) {
   EXPECT_THAT(error_of<FormatError>([&] { decode_png_rgb({}, color, "empty.png"); }), HasSubstr("empty.png"));
 }
 
+TEST(PngCodec, AHeaderTheFileCannotHoldIsRefusedBeforeAllocating) {
+  // Found by fuzz_png: 30 bytes whose header says 11280x12680, 16-bit grey
+  // (430 MB once converted to RGB).
+  const Bytes lie =
+      file_bytes(objscan::testing::fixtures_dir().parent_path() / "fuzz/png/regression-header-larger-than-file");
+  ImageRgb8 color;
+  EXPECT_THAT(error_of<FormatError>([&] { decode_png_rgb(lie, color, "lie.png"); }),
+              HasSubstr("lie.png: PNG header says 11280x12680 (286060800 bytes of pixels), more than "
+                        "its 30 bytes can hold"));
+  EXPECT_EQ(color.size(), 0u);
+  // The bound is deflate's (1032:1): the most compressible real image, all
+  // zeros at the highest level, still decodes.
+  ImageU16 zeros(2000, 1500);
+  std::fill(zeros.data(), zeros.data() + zeros.size(), std::uint16_t{0});
+  Bytes png;
+  encode_png_u16(zeros, png, PngEncodeOptions{.compression_level = 9});
+  ImageU16 back;
+  decode_png_u16(png, back, "zeros.png");
+  EXPECT_EQ(back.width(), 2000);
+  EXPECT_GT(png.size() * 1032, zeros.size() * 2);
+}
+
 TEST(PngCodec, MissingFileIsIoError) {
   ImageU16 depth;
   EXPECT_THAT(error_of<IoError>([&] { read_png_u16("/nonexistent/d.png", depth); }),

@@ -3,6 +3,7 @@
 // input (truncated, another bag version, no colour stream).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include "recordings_testing.h"
 
@@ -80,6 +81,23 @@ TEST(RealSenseBagErrors, TruncatedAnywhereIsOneClearError) {
     EXPECT_THAT(msg, HasSubstr(p.string() + ": ")) << at;
     EXPECT_TRUE(msg.find("truncated") != std::string::npos || msg.find("no index") != std::string::npos) << msg;
   }
+}
+
+TEST(RealSenseBagErrors, AChunkThatClaimsFourGigabytesCostsOnlyWhatItHolds) {
+  // Found by fuzz_bag: a chunk header says it decompresses to ~4 GB; the
+  // reader used to allocate all of it before decompressing (out of memory).
+  const auto p = edited_copy("realsense_lz4.bag", [](std::string& b) {
+    const std::size_t size = b.find("size=", b.find("compression=lz4")) + 5;
+    b.replace(size, 4, std::string("\x00\x00\x00\xf0", 4));
+  });
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  const std::string msg = error_of<FormatError>([&] { read_all(*open_frame_source(p)); });
+  EXPECT_THAT(msg, HasSubstr(p.string() + ": "));
+  EXPECT_THAT(msg, HasSubstr("lz4 data decompresses to 2529 bytes, expected 4026531840"));
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << "KiB of peak memory added";
 }
 
 TEST(RealSenseBagErrors, CorruptChunkIsABadFrame) {

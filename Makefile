@@ -8,7 +8,7 @@ DEMO_DIR ?= demo-output
 FUZZ_SECONDS ?= 10
 FUZZ_RUNS ?= 0
 
-.PHONY: all deps configure build test test-sanitize demo bench fuzz clean
+.PHONY: all deps configure build test test-sanitize test-sanitize-quick demo bench fuzz clean
 
 all: build
 
@@ -36,6 +36,12 @@ test-sanitize: deps
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) --timeout 3000
+
+# The part of test-sanitize that fits CI: the unit tests of core, io and
+# posegraph (the layers that read users' files) in the fuzz build (clang,
+# ASan + UBSan; scripts/test_sanitize_quick.sh).
+test-sanitize-quick: deps
+	@JOBS=$(JOBS) ./scripts/test_sanitize_quick.sh
 
 demo: build
 	@./scripts/demo.sh $(BUILD_DIR)/apps/objscan/objscan $(DEMO_DIR)

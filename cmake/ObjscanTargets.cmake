@@ -45,7 +45,8 @@ function(objscan_test name)
   include(GoogleTest)
   # Paths reach the tests as compile definitions of objscan_testing
   # (testing.h: objscan_binary(), fixtures_dir()), overridable by environment.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Each test is labelled with its binary's name (ctest -L io_files_test).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
 # objscan_benchmark(NAME SOURCES ... DEPS ...): one Google Benchmark binary.

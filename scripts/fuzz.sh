@@ -14,10 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-10}
 shift || true
-build=${FUZZ_BUILD_DIR:-build-fuzz}
-command -v clang++ >/dev/null || { echo "fuzz: clang++ is not installed (scripts/install-deps.sh)"; exit 1; }
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DOBJSCAN_FUZZ=ON -DOBJSCAN_BUILD_TESTS=OFF -DOBJSCAN_BUILD_BENCH=OFF -DOBJSCAN_PYTHON_MODULE=OFF >/dev/null
+source scripts/fuzz_build.sh
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=($(ls fuzz/fuzz_*.cpp | sed 's#fuzz/fuzz_##; s#\.cpp##'))

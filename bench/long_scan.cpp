@@ -7,8 +7,10 @@
 // the process's resident memory is sampled. The model's memory should grow
 // with the surface seen, not with time: the orbit covers the scene in its
 // first loop, so RSS should be flat after it. Prints a line per minute
-// (frames, frames/s, RSS, peak RSS) and writes --csv (every 300 frames).
+// (frames, frames/s, RSS, peak RSS) and writes --csv (every 300 frames,
+// and for hifi at the start of each later stage).
 //   long_scan SCAN [--minutes 10] [--pipeline fast|hifi] [--out DIR] [--csv F]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -46,25 +48,39 @@ class Sampler {
  public:
   Sampler(const std::string& csv, std::size_t frames_per_minute)
       : csv_(csv), per_minute_(frames_per_minute), t0_(Clock::now()) {
-    if (!csv.empty()) csv_ << "frames,seconds,rss_mib,peak_mib\n";
+    if (!csv.empty()) csv_ << "frames,seconds,rss_mib,peak_mib,stage\n";
   }
+  // Frames read so far: a sample at every multiple of kEvery (CSV) and of a
+  // minute (stdout) passed since the last call (the hifi pipeline reports
+  // once per fragment).
   void at(std::size_t frames) {
-    if (frames == 0 || (frames % kEvery != 0 && frames % per_minute_ != 0)) return;
-    const double s = std::chrono::duration<double>(Clock::now() - t0_).count();
+    const bool csv_due = frames / kEvery > last_ / kEvery, minute_due = frames / per_minute_ > last_ / per_minute_;
+    last_ = std::max(last_, frames);
+    if (!csv_due && !minute_due) return;
     const Memory m = memory_now();
-    if (frames % kEvery == 0 && csv_)
-      csv_ << fmt::format("{},{:.2f},{:.1f},{:.1f}\n", frames, s, m.rss_mib, m.peak_mib) << std::flush;
-    if (frames % per_minute_ == 0)
+    if (csv_due) row(frames, m, "frames");
+    if (minute_due)
       fmt::print("minute {:2}: {:6} frames, {:6.1f} frames/s, RSS {:7.1f} MiB, peak {:7.1f} MiB\n",
-                 frames / per_minute_, frames, static_cast<double>(frames) / s, m.rss_mib, m.peak_mib);
+                 frames / per_minute_, frames, static_cast<double>(frames) / seconds(), m.rss_mib, m.peak_mib);
+    std::fflush(stdout);
+  }
+  // A stage of the hifi pipeline begins (after its frames are read).
+  void stage(std::string_view name) {
+    const Memory m = memory_now();
+    row(last_, m, name);
+    fmt::print("{:>12} from {:6.0f} s: RSS {:7.1f} MiB, peak {:7.1f} MiB\n", name, seconds(), m.rss_mib, m.peak_mib);
     std::fflush(stdout);
   }
   double seconds() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
 
  private:
+  void row(std::size_t frames, const Memory& m, std::string_view what) {
+    if (csv_.is_open())
+      csv_ << fmt::format("{},{:.2f},{:.1f},{:.1f},{}\n", frames, seconds(), m.rss_mib, m.peak_mib, what) << std::flush;
+  }
   static constexpr std::size_t kEvery = 300;
   std::ofstream csv_;
-  std::size_t per_minute_;
+  std::size_t per_minute_, last_ = 0;
   Clock::time_point t0_;
 };
 
@@ -148,9 +164,12 @@ int main(int argc, char** argv) {
     } else {
       hifi::HifiOptions o;
       std::size_t frames = 0;
+      std::string current = "fragments";
       const auto r = hifi::reconstruct(source, o, out, [&](std::string_view stage, std::size_t done, auto) {
+        if (stage != current) sampler.stage(current = stage);
         if (stage == "fragments" && done > frames) sampler.at(frames = done);
       });
+      sampler.stage("end");
       fmt::print("hifi: {} of {} frames tracked, {} fragments, {:.1f} frames/s end to end\n", r.frames_tracked,
                  r.frames_read, r.fragments.size(), static_cast<double>(r.frames_read) / sampler.seconds());
     }

@@ -1,6 +1,7 @@
 // Scene registration on small inputs: the edge convention, each global
 // method, the fallback without colours, determinism, few fragments, options.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -114,6 +115,40 @@ TEST(SceneRegistration, DeterministicForSeedAndThreads) {
   // Another seed draws other RANSAC hypotheses (the pair seeds differ).
   EXPECT_NE(pair_seed(0, 0, 2), pair_seed(1, 0, 2));
   EXPECT_NE(pair_seed(0, 0, 2), pair_seed(0, 2, 0));
+}
+
+TEST(SceneRegistration, LoadedCloudsGiveTheSameResultEachLoadedOncePerStage) {
+  // The hifi pipeline gives its fragments as loaders (clouds on disk) so
+  // that memory does not grow with them: same result, bit for bit.
+  std::vector<Pose> gt;
+  const std::vector<FragmentInput> in_memory = three_fragments(gt);
+  std::vector<std::atomic<int>> loads(in_memory.size());
+  std::vector<FragmentInput> lazy = in_memory;
+  for (std::size_t f = 0; f < lazy.size(); ++f) {
+    lazy[f].cloud = PointCloud{};
+    lazy[f].load = [&, f] {
+      ++loads[f];
+      return in_memory[f].cloud;
+    };
+  }
+  const auto o = tabletop_options();
+  const SceneRegistrationResult a = register_fragments(in_memory, o), b = register_fragments(lazy, o);
+  for (const auto& n : loads) EXPECT_EQ(n.load(), 1);
+  const SceneRegistrationResult ra = refine_registration(in_memory, a, o), rb = refine_registration(lazy, b, o);
+  for (const auto& n : loads) EXPECT_EQ(n.load(), 2);
+  ASSERT_EQ(rb.graph.nodes.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_TRUE(a.graph.nodes[k].matrix() == b.graph.nodes[k].matrix()) << "node " << k;
+    EXPECT_TRUE(ra.graph.nodes[k].matrix() == rb.graph.nodes[k].matrix()) << "refined node " << k;
+  }
+  // A loader that gives nothing is an error naming the fragment.
+  lazy[1].load = [] { return PointCloud{}; };
+  try {
+    register_fragments(lazy, o);
+    ADD_FAILURE() << "an empty loaded cloud was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("scene registration: fragment 1 has an empty cloud"));
+  }
 }
 
 TEST(SceneRegistration, FewFragments) {

@@ -54,7 +54,7 @@ struct Fragment {
   int id = 0;
   std::vector<FragmentFrame> frames;  // the tracked frames in order
   posegraph::PoseGraph graph;         // optimised; nodes fragment_from_frame (node 0 = identity)
-  PointCloud cloud;                   // in the fragment's frame
+  PointCloud cloud;                   // in the fragment's frame; emptied in HifiResult (on disk)
   // Tracking was lost: the next fragment starts at the first frame that
   // failed and has no odometry to this one (stage 2 registers the pair globally).
   bool lost = false;

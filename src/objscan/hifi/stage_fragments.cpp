@@ -53,6 +53,9 @@ std::vector<std::string> run_fragments(io::FrameSource& source, const HifiOption
     begin = f.next_ordinal;
     if (!f.frames.empty()) {
       digests.push_back(d);
+      // Its cloud is on disk (fragment_%03d.ply); stages 2 and 4 load it
+      // when they need it, so memory does not grow with the fragments.
+      f.cloud = PointCloud{};
       r.fragments.push_back(std::move(f));
       ++id;
     }

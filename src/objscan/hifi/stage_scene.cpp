@@ -5,7 +5,9 @@
 #include "objscan/core/atomic_file.h"
 #include "objscan/core/error.h"
 #include "objscan/hifi/digest.h"
+#include "objscan/hifi/fragment_io.h"
 #include "objscan/hifi/stages.h"
+#include "objscan/io/ply.h"
 #include "objscan/posegraph/pose_graph_io.h"
 
 namespace objscan::hifi::detail {
@@ -106,8 +108,11 @@ std::string run_scene(const HifiOptions& o, const fs::path& outdir, const std::s
   const std::size_t n = r.fragments.size();
   std::vector<scene::FragmentInput> inputs;
   inputs.reserve(n);
-  for (std::size_t s = 0; s < n; ++s)
-    inputs.push_back({r.fragments[s].cloud, initial[s], s == 0 || !r.fragments[s - 1].lost});
+  for (std::size_t s = 0; s < n; ++s) {
+    const fs::path ply = fragment_file(outdir, r.fragments[s].id, ".ply");
+    inputs.push_back({PointCloud{}, initial[s], s == 0 || !r.fragments[s - 1].lost,
+                      [ply] { return io::read_ply_point_cloud(ply); }});
+  }
 
   if (o.resume) {
     if (auto done = reuse(ref_manifest, ref_graph, d_ref, n)) {

@@ -62,7 +62,10 @@ std::vector<Correspondence> match_features(const Eigen::MatrixXf& source_feature
           source_features.rows(), target_features.rows());
   std::vector<Correspondence> one_way;
   if (source_features.cols() == 0 || target_features.cols() == 0) return one_way;
-  const auto [source_pa, target_pa] = principal_axes(source_features, target_features);
+  // Named references, not a structured binding: clang 14 cannot capture those in lambdas.
+  const auto axes = principal_axes(source_features, target_features);
+  const Eigen::MatrixXf& source_pa = axes.first;
+  const Eigen::MatrixXf& target_pa = axes.second;
   std::unique_ptr<FeatureTree> source_tree, target_tree;
   tbb::parallel_invoke([&] { source_tree = std::make_unique<FeatureTree>(source_pa); },
                        [&] { target_tree = std::make_unique<FeatureTree>(target_pa); });

@@ -27,15 +27,22 @@ PreparedCloud prepare_cloud(const PointCloud& cloud, double voxel, bool features
   return out;
 }
 
-std::vector<PreparedCloud> prepare_fragments(const std::vector<FragmentInput>& fragments, double voxel,
-                                             bool features, const SceneRegistrationOptions& options) {
-  for (std::size_t k = 0; k < fragments.size(); ++k) {
-    fragments[k].cloud.check();
-    require(!fragments[k].cloud.points.empty(), "scene registration: fragment {} has an empty cloud", k);
-  }
+const PointCloud& fragment_cloud(const FragmentInput& fragment, std::size_t k, PointCloud& storage, const char* stage) {
+  const PointCloud* cloud = &fragment.cloud;
+  if (fragment.load) cloud = &(storage = fragment.load());
+  cloud->check();
+  require(!cloud->points.empty(), "{}: fragment {} has an empty cloud", stage, k);
+  return *cloud;
+}
+
+std::vector<PreparedCloud> prepare_fragments(const std::vector<FragmentInput>& fragments, double voxel, bool features,
+                                             const SceneRegistrationOptions& options) {
   std::vector<PreparedCloud> out(fragments.size());
-  parallel_for(0, static_cast<std::ptrdiff_t>(fragments.size()),
-               [&](std::ptrdiff_t k) { out[k] = prepare_cloud(fragments[k].cloud, voxel, features, options); });
+  parallel_for(0, static_cast<std::ptrdiff_t>(fragments.size()), [&](std::ptrdiff_t k) {
+    PointCloud loaded;
+    const PointCloud& cloud = fragment_cloud(fragments[k], k, loaded, "scene registration");
+    out[k] = prepare_cloud(cloud, voxel, features, options);
+  });
   return out;
 }
 

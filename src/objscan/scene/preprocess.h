@@ -23,6 +23,10 @@ struct PreparedCloud {
 PreparedCloud prepare_cloud(const PointCloud& cloud, double voxel, bool features,
                             const SceneRegistrationOptions& options);
 
+// Fragment k's cloud: its `cloud`, or its `load`ed one (kept in `storage`);
+// throws InvalidArgument naming `stage` if it is empty or inconsistent.
+const PointCloud& fragment_cloud(const FragmentInput& fragment, std::size_t k, PointCloud& storage, const char* stage);
+
 // All fragments at one voxel size, in parallel (deterministic).
 std::vector<PreparedCloud> prepare_fragments(const std::vector<FragmentInput>& fragments, double voxel,
                                              bool features, const SceneRegistrationOptions& options);

@@ -19,17 +19,18 @@ namespace objscan::scene {
 namespace {
 
 // pyramids[f][k]: fragment f at scale k (voxel_size x refine_voxel_factors[k]),
-// only for fragments that some edge uses.
+// only for fragments that some edge uses; each cloud is loaded once.
 std::vector<std::vector<PreparedCloud>> build_pyramids(const std::vector<FragmentInput>& fragments,
                                                        const std::vector<bool>& used,
                                                        const SceneRegistrationOptions& options) {
   const std::size_t scales = options.refine_voxel_factors.size();
   std::vector<std::vector<PreparedCloud>> pyramids(fragments.size(), std::vector<PreparedCloud>(scales));
-  parallel_for(0, static_cast<std::ptrdiff_t>(fragments.size() * scales), [&](std::ptrdiff_t job) {
-    const std::size_t f = static_cast<std::size_t>(job) / scales, k = static_cast<std::size_t>(job) % scales;
+  parallel_for(0, static_cast<std::ptrdiff_t>(fragments.size()), [&](std::ptrdiff_t f) {
     if (!used[f]) return;
-    pyramids[f][k] = prepare_cloud(fragments[f].cloud, options.voxel_size * options.refine_voxel_factors[k], false,
-                                   options);
+    PointCloud loaded;
+    const PointCloud& cloud = fragment_cloud(fragments[f], f, loaded, "refine_registration");
+    for (std::size_t k = 0; k < scales; ++k)
+      pyramids[f][k] = prepare_cloud(cloud, options.voxel_size * options.refine_voxel_factors[k], false, options);
   });
   return pyramids;
 }
@@ -44,8 +45,6 @@ SceneRegistrationResult refine_registration(const std::vector<FragmentInput>& fr
   require(in.nodes.size() == fragments.size(), "refine_registration: {} fragments for a graph of {} nodes",
           fragments.size(), in.nodes.size());
   in.check();
-  for (std::size_t f = 0; f < fragments.size(); ++f)
-    require(!fragments[f].cloud.points.empty(), "refine_registration: fragment {} has an empty cloud", f);
 
   SceneRegistrationResult result;
   long long start = now_ns();

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct FragmentInput {
   // registered globally like a non-adjacent pair, an uncertain edge.
   // Ignored for fragment 0.
   bool chained_to_previous = true;
+  // Instead of `cloud`: loads it when a stage needs it (the hifi pipeline's
+  // fragments on disk), so that a stage holds one full cloud per thread,
+  // not all of them. Called once per fragment by stages 2 and 4.
+  std::function<PointCloud()> load;
 };
 
 enum class GlobalMethod { kRansac, kFgr };

@@ -163,11 +163,10 @@ int main(int argc, char** argv) {
                  r.frames_tracked, r.frames_read, r.frames_per_second, r.blocks, r.success ? "success" : "lost");
     } else {
       hifi::HifiOptions o;
-      std::size_t frames = 0;
       std::string current = "fragments";
       const auto r = hifi::reconstruct(source, o, out, [&](std::string_view stage, std::size_t done, auto) {
         if (stage != current) sampler.stage(current = stage);
-        if (stage == "fragments" && done > frames) sampler.at(frames = done);
+        if (stage == "fragments") sampler.at(done);
       });
       sampler.stage("end");
       fmt::print("hifi: {} of {} frames tracked, {} fragments, {:.1f} frames/s end to end\n", r.frames_tracked,

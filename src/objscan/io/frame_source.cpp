@@ -35,10 +35,11 @@ SourceFormat file_format(const fs::path& file) {
 
 detail::Sequence read_folder(const fs::path& folder, const SourceOptions& options) {
   using namespace detail;
-  // The name lives for the whole function: clang 14's ASan reported a
-  // stack-use-after-scope (a false positive: the optimiser hoists a load of
-  // a case's temporary out of its cleanup) with folder.string() as the
-  // temporary argument of the throws below.
+  // The name lives for the whole function: with folder.string() as the
+  // temporary argument of the throws below, clang 14's ASan reported a
+  // stack-use-after-scope, on successful reads too (taken for a false
+  // positive: its optimised code loads a case's temporary on the normal
+  // path; GCC's ASan reports nothing).
   const std::string name = folder.string();
   switch (options.format) {
     case SourceFormat::kRedwood: return read_redwood_folder(folder, options);
